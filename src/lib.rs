@@ -1,0 +1,20 @@
+//! foamfit: fiber orientation models (Folgar-Tucker, RSC, ARD-RSC) for short-fiber
+//! composites, fitted to microscale data and coupled to OpenFOAM.
+//!
+//! One module per concept:
+//! * [`tensor`]: symmetric second-order and fourth-order tensors, eigen-decomposition;
+//! * [`kinematics`]: the velocity gradient convention `L_ij = du_i/dx_j`, `D`, `W`, shear rate;
+//! * [`closure`]: closure approximations (IBOF5, linear, quadratic, hybrid, ORW3);
+//! * [`model`]: orientation models (Jeffery, Folgar-Tucker, RSC, ARD-RSC);
+//! * [`material`]: fiber geometry, equivalent aspect ratio, C_I correlations, viscosity;
+//! * [`integrate`]: time integrators (Euler, RK4, Dormand-Prince 5(4)) with numerics reports;
+//! * [`params`]: the `params.toml` format shared by `solve`, `fit` and the OpenFOAM cases;
+//! * [`plot`]: PNG/SVG plots with an embedded font;
+//! * [`openfoam`]: OpenFOAM file I/O and case building.
+
+pub mod closure;
+pub mod kinematics;
+pub mod model;
+pub mod openfoam;
+pub mod plot;
+pub mod tensor;

@@ -1,0 +1,1 @@
+//! OpenFOAM file I/O (field parser, dictionary writer) and case building.

@@ -1,0 +1,1 @@
+//! Plots (PNG and SVG) with an embedded font, so no system font library is needed.
