@@ -13,6 +13,7 @@
 //! * [`openfoam`]: OpenFOAM file I/O and case building.
 
 pub mod closure;
+pub mod fsutil;
 pub mod kinematics;
 pub mod model;
 pub mod openfoam;
