@@ -14,7 +14,9 @@
 
 pub mod closure;
 pub mod fsutil;
+pub mod integrate;
 pub mod kinematics;
+pub mod material;
 pub mod model;
 pub mod openfoam;
 pub mod plot;
