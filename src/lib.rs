@@ -19,5 +19,7 @@ pub mod kinematics;
 pub mod material;
 pub mod model;
 pub mod openfoam;
+pub mod params;
 pub mod plot;
+pub mod simulation;
 pub mod tensor;

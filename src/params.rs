@@ -1,0 +1,367 @@
+//! The `params.toml` format: one description of fiber, model and closure shared by
+//! `foamfit solve --params`, written by `foamfit fit`, and read by `foamfit prepare` to put
+//! the parameters into OpenFOAM cases.
+//!
+//! ```toml
+//! format = 1
+//!
+//! [fiber]
+//! aspect_ratio = 22.16       # geometric l/d
+//! equivalent = "zhang"       # "zhang" (paper eq. 17) or "none"
+//! volume_fraction = 0.1      # needed for ci = "auto" | "bay" | "pt" and the viscosity
+//!
+//! [model]
+//! name = "ard-rsc"           # "jeffery" | "ft" | "rsc" | "ard-rsc"
+//! ci = 0.0038                # number, or "auto" | "bay" | "pt" (ft, rsc)
+//! kappa = 0.5275             # (rsc, ard-rsc)
+//! b = [8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14]   # (ard-rsc)
+//!
+//! [closure]
+//! name = "ibof5"             # "ibof5" | "hybrid" | "quadratic" | "linear" | "orw3"
+//!
+//! # optional: what `solve` integrates when no flags override it
+//! [flow]
+//! velocity_gradient = [[0, 0, 0], [1, 0, 0], [0, 0, 0]]   # rows of L_ij = du_i/dx_j
+//! [initial]
+//! a0 = [1, 0, 0, 0, 0, 0]    # A11, A12, A13, A22, A23, A33
+//! [solver]
+//! scheme = "dopri5"
+//! t_end = 300.0
+//!
+//! # written by `foamfit fit`
+//! [fit]
+//! mse6 = 1.2e-4
+//! ```
+
+use crate::closure::ClosureKind;
+use crate::integrate::Scheme;
+use crate::material::{CiCorrelation, Equivalent};
+use crate::model::{ModelKind, ModelSpec};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The current format version.
+pub const FORMAT: u32 = 1;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub format: u32,
+    pub fiber: FiberParams,
+    pub model: ModelParams,
+    #[serde(default)]
+    pub closure: ClosureParams,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<FlowParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverParams>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<FitRecord>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FiberParams {
+    /// Geometric aspect ratio `l/d`.
+    pub aspect_ratio: f64,
+    #[serde(default)]
+    pub equivalent: Equivalent,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_fraction: Option<f64>,
+}
+
+/// `ci = 0.0038` or `ci = "bay"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum CiParam {
+    Value(f64),
+    Correlation(String),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelParams {
+    pub name: ModelKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ci: Option<CiParam>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kappa: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b: Option<[f64; 5]>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ClosureParams {
+    pub name: ClosureKind,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowParams {
+    /// Rows of `L_ij = du_i/dx_j`.
+    pub velocity_gradient: [[f64; 3]; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialParams {
+    /// `A11, A12, A13, A22, A23, A33`.
+    pub a0: [f64; 6],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SolverParams {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scheme: Option<Scheme>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_end: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output_interval: Option<f64>,
+}
+
+/// What `foamfit fit` records about how the parameters were obtained.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitRecord {
+    /// Unweighted mean squared error over the six independent components and all data times.
+    pub mse6: f64,
+    /// Everything else the fit records (data files and checksums, optimizer settings,
+    /// foamfit version, per-parameter spread and sensitivity).
+    #[serde(flatten)]
+    pub details: toml::Table,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ParamsError {
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Syntax { path: PathBuf, message: String },
+    #[error("{path}: field '{field}': {message}")]
+    Invalid {
+        path: PathBuf,
+        field: String,
+        message: String,
+    },
+}
+
+impl Params {
+    /// Reads and checks a parameters file. Errors name the file, and for syntax errors the
+    /// line, column and field (from the TOML parser).
+    pub fn load(path: &Path) -> Result<Params, ParamsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses the text of a parameters file (`origin` names it in errors).
+    pub fn parse(text: &str, origin: &Path) -> Result<Params, ParamsError> {
+        let p: Params = toml::from_str(text).map_err(|e| ParamsError::Syntax {
+            path: origin.to_path_buf(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        if p.format != FORMAT {
+            return Err(ParamsError::Invalid {
+                path: origin.to_path_buf(),
+                field: "format".into(),
+                message: format!("this foamfit reads format {FORMAT}, the file has {}", p.format),
+            });
+        }
+        // Resolve once so every problem is reported at load time.
+        p.model_spec().map_err(|(field, message)| ParamsError::Invalid {
+            path: origin.to_path_buf(),
+            field,
+            message,
+        })?;
+        Ok(p)
+    }
+
+    /// The resolved numerical model. Errors give `(field, message)`.
+    pub fn model_spec(&self) -> Result<ModelSpec, (String, String)> {
+        let kind = self.model.name;
+        let r = self.fiber.aspect_ratio;
+        if !(r.is_finite() && r >= 1.0) {
+            return Err((
+                "fiber.aspect_ratio".into(),
+                format!("must be >= 1, got {r}"),
+            ));
+        }
+        if let Some(phi) = self.fiber.volume_fraction {
+            if !(phi > 0.0 && phi < crate::material::PHI_MAX_HEXAGONAL) {
+                return Err((
+                    "fiber.volume_fraction".into(),
+                    format!("must be in (0, pi/sqrt(12)), got {phi}"),
+                ));
+            }
+        }
+        let ci = if kind.uses_ci() {
+            match &self.model.ci {
+                None => return Err(("model.ci".into(), format!("model '{kind}' needs ci"))),
+                Some(c) => resolve_ci(c, r, self.fiber.volume_fraction)
+                    .map_err(|m| ("model.ci".to_string(), m))?,
+            }
+        } else {
+            0.0
+        };
+        let kappa = if kind.uses_kappa() {
+            self.model
+                .kappa
+                .ok_or_else(|| ("model.kappa".to_string(), format!("model '{kind}' needs kappa")))?
+        } else {
+            1.0
+        };
+        let b = if kind.uses_b() {
+            self.model
+                .b
+                .ok_or_else(|| ("model.b".to_string(), format!("model '{kind}' needs b = [b1, b2, b3, b4, b5]")))?
+        } else {
+            [0.0; 5]
+        };
+        let spec = ModelSpec {
+            kind,
+            aspect_ratio: self.fiber.equivalent.apply(r),
+            ci,
+            kappa,
+            b,
+        };
+        spec.validate().map_err(|e| {
+            let field = match e {
+                crate::model::ModelError::AspectRatio(_) => "fiber.aspect_ratio",
+                crate::model::ModelError::Ci(_) => "model.ci",
+                crate::model::ModelError::Kappa(_) => "model.kappa",
+                crate::model::ModelError::B { .. } => "model.b",
+            };
+            (field.to_string(), e.to_string())
+        })?;
+        Ok(spec)
+    }
+
+    /// Writes the file atomically, with a comment header.
+    pub fn save(&self, path: &Path, header: &str) -> std::io::Result<()> {
+        let body = toml::to_string_pretty(self).map_err(std::io::Error::other)?;
+        let mut text = String::new();
+        for line in header.lines() {
+            text.push_str("# ");
+            text.push_str(line);
+            text.push('\n');
+        }
+        text.push_str(&body);
+        crate::fsutil::write_atomic(path, text.as_bytes())
+    }
+}
+
+/// Resolves a `ci` entry: a number, or a correlation evaluated at the geometric aspect
+/// ratio `r` and the volume fraction.
+pub fn resolve_ci(c: &CiParam, r: f64, volume_fraction: Option<f64>) -> Result<f64, String> {
+    match c {
+        CiParam::Value(v) => Ok(*v),
+        CiParam::Correlation(name) => {
+            let corr = parse_ci_correlation(name)?;
+            let phi = volume_fraction.ok_or_else(|| {
+                format!("ci = '{}' needs the fiber volume fraction", corr.name())
+            })?;
+            Ok(corr.evaluate(phi, r))
+        }
+    }
+}
+
+pub fn parse_ci_correlation(name: &str) -> Result<CiCorrelation, String> {
+    match name.to_ascii_lowercase().as_str() {
+        "auto" => Ok(CiCorrelation::Auto),
+        "bay" => Ok(CiCorrelation::Bay),
+        "pt" => Ok(CiCorrelation::PhanThien),
+        _ => Err(format!(
+            "'{name}' is neither a number nor a correlation (auto, bay, pt)"
+        )),
+    }
+}
+
+/// Parses a CLI `--ci` value: a number, `auto`, `bay` or `pt`.
+pub fn parse_ci_arg(s: &str) -> Result<CiParam, String> {
+    if let Ok(v) = s.trim().parse::<f64>() {
+        return Ok(CiParam::Value(v));
+    }
+    parse_ci_correlation(s.trim())?;
+    Ok(CiParam::Correlation(s.trim().to_ascii_lowercase()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EXAMPLE: &str = r#"
+format = 1
+[fiber]
+aspect_ratio = 22.16
+equivalent = "zhang"
+volume_fraction = 0.1
+[model]
+name = "ft"
+ci = "bay"
+[closure]
+name = "ibof5"
+"#;
+
+    #[test]
+    fn example_resolves() {
+        let p = Params::parse(EXAMPLE, Path::new("p.toml")).unwrap();
+        let s = p.model_spec().unwrap();
+        assert!((s.ci - 0.0038).abs() < 5e-5);
+        assert!((s.aspect_ratio - 15.4218).abs() < 1e-3);
+    }
+
+    #[test]
+    fn round_trip() {
+        let mut p = Params::parse(EXAMPLE, Path::new("p.toml")).unwrap();
+        let mut details = toml::Table::new();
+        details.insert("seed".into(), toml::Value::Integer(7));
+        p.fit = Some(FitRecord { mse6: 1.5e-4, details });
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.toml");
+        p.save(&path, "written by a test").unwrap();
+        let q = Params::load(&path).unwrap();
+        assert_eq!(p, q);
+    }
+
+    #[test]
+    fn errors_name_file_line_and_field() {
+        let bad = EXAMPLE.replace("aspect_ratio = 22.16", "aspect_ratio = \"long\"");
+        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.contains("p.toml") && e.contains("line 4") && e.contains("aspect_ratio"), "{e}");
+        let bad = EXAMPLE.replace("ci = \"bay\"", "ci = -0.1");
+        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.contains("model.ci"), "{e}");
+        let bad = EXAMPLE.replace("name = \"ft\"", "name = \"rsc\"");
+        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.contains("model.kappa"), "{e}");
+        let bad = EXAMPLE.replace("format = 1", "format = 2");
+        assert!(Params::parse(&bad, Path::new("p.toml")).is_err());
+        let bad = EXAMPLE.replace("[closure]", "[closure]\nfoo = 1");
+        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.contains("foo"), "{e}");
+        let bad = EXAMPLE.replace("volume_fraction = 0.1\n", "");
+        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.contains("volume fraction"), "{e}");
+    }
+
+    #[test]
+    fn ci_arg() {
+        assert_eq!(parse_ci_arg("0.01").unwrap(), CiParam::Value(0.01));
+        assert_eq!(parse_ci_arg("Bay").unwrap(), CiParam::Correlation("bay".into()));
+        assert!(parse_ci_arg("lots").is_err());
+    }
+}
