@@ -1,0 +1,31 @@
+//! Subcommands. Each module defines its clap `Args` and a `run` function.
+
+use clap::{Parser, Subcommand};
+
+mod solve;
+
+/// Fiber orientation models for short-fiber composites: solve, fit to microscale data,
+/// and couple to OpenFOAM.
+///
+/// Velocity gradient convention everywhere: L_ij = du_i/dx_j. The paper's simple shear
+/// u2 = G x1 (flow along x2, gradient along x1) is L21 = G, i.e. `--shear-rate G` or
+/// `--velocity-gradient '0,0,0;G,0,0;0,0,0'`.
+#[derive(Parser)]
+#[command(name = "foamfit", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Integrate A(t) in a constant velocity gradient.
+    Solve(solve::SolveArgs),
+}
+
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Solve(args) => solve::run(args),
+    }
+}

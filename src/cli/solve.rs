@@ -1,0 +1,373 @@
+//! `foamfit solve`: integrate A(t) in a constant velocity gradient.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use foamfit::closure::ClosureKind;
+use foamfit::integrate::{output_grid, IntegratorOptions, Scheme, Trajectory};
+use foamfit::kinematics::VelocityGradient;
+use foamfit::material::Equivalent;
+use foamfit::model::ModelKind;
+use foamfit::params::{
+    parse_ci_arg, ClosureParams, FiberParams, ModelParams, Params, SolverParams, FORMAT,
+};
+use foamfit::simulation::OrientationProblem;
+use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+#[command(after_long_help = SOLVE_HELP)]
+pub struct SolveArgs {
+    /// Orientation model: jeffery, ft (Folgar-Tucker), rsc, ard-rsc.
+    #[arg(long)]
+    pub model: Option<ModelKind>,
+    /// Interaction coefficient C_I (ft, rsc): a number, or a correlation evaluated at the
+    /// geometric aspect ratio and --volume-fraction: auto (Advani's rule), bay, pt.
+    /// [default: auto]
+    #[arg(long, allow_hyphen_values = true)]
+    pub ci: Option<String>,
+    /// Strain reduction factor kappa in (0, 1] (rsc, ard-rsc).
+    #[arg(long, allow_hyphen_values = true)]
+    pub kappa: Option<f64>,
+    /// ARD coefficients 'b1,b2,b3,b4,b5' (ard-rsc), C = b1 I + b2 A + b3 A.A + b4/gd D + b5/gd^2 D.D.
+    #[arg(long, allow_hyphen_values = true)]
+    pub b: Option<String>,
+    /// Geometric fiber aspect ratio l/d.
+    #[arg(long)]
+    pub aspect_ratio: Option<f64>,
+    /// Map the geometric aspect ratio to an ellipsoid's: zhang (paper eq. 17) or none.
+    /// [default: zhang]
+    #[arg(long)]
+    pub equivalent: Option<Equivalent>,
+    /// Fiber volume fraction (for the C_I correlations).
+    #[arg(long)]
+    pub volume_fraction: Option<f64>,
+    /// Velocity gradient L_ij = du_i/dx_j as 'L11,L12,L13;L21,L22,L23;L31,L32,L33'.
+    /// Simple shear u2 = G x1 is '0,0,0;G,0,0;0,0,0'.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "shear_rate")]
+    pub velocity_gradient: Option<String>,
+    /// Simple shear rate G in 1/s, meaning L21 = G (flow along x2, gradient along x1).
+    /// [default: 1]
+    #[arg(long, allow_hyphen_values = true)]
+    pub shear_rate: Option<f64>,
+    /// Accept a velocity gradient with non-zero trace (compressible flow).
+    #[arg(long)]
+    pub allow_compressible: bool,
+    /// Initial orientation 'A11,A12,A13,A22,A23,A33'. [default: 1,0,0,0,0,0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub a0: Option<String>,
+    /// End time in s.
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Output interval in s. [default: t_end/300]
+    #[arg(long)]
+    pub output_interval: Option<f64>,
+    /// Integrator: euler, rk4 (fixed dt) or dopri5 (adaptive). [default: dopri5]
+    #[arg(long)]
+    pub scheme: Option<Scheme>,
+    /// Time step of euler and rk4 in s. [default: 0.025, the paper's]
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Relative tolerance of dopri5. [default: 1e-8]
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of dopri5. [default: 1e-10]
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Closure approximation: ibof5, hybrid, quadratic, linear, orw3. [default: ibof5]
+    #[arg(long)]
+    pub closure: Option<ClosureKind>,
+    /// Clip negative eigenvalues and renormalise the trace instead of stopping when A
+    /// leaves the physical set; the report counts the projections.
+    #[arg(long)]
+    pub project: bool,
+    /// Parameters file (params.toml); flags override its values.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// CSV output (t,A11,A12,A13,A22,A23,A33). [default: standard output]
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Plot of the components against time (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+const SOLVE_HELP: &str = "\
+Conventions: L_ij = du_i/dx_j, D = (L + L^T)/2, W = (L - L^T)/2, shear rate sqrt(2 D:D).
+The paper's simple shear (flow along x2, gradient along x1, fibers starting along x1) is
+`--shear-rate 1` = `--velocity-gradient '0,0,0;1,0,0;0,0,0'`. Passing L^T by mistake is a
+different flow.
+
+Example (paper Fig. 7, Folgar-Tucker with C_I from Bay):
+  foamfit solve --model ft --ci bay --volume-fraction 0.1 --aspect-ratio 22.16 \\
+      --shear-rate 1 --t-end 300 --out ft.csv --plot ft.png";
+
+fn parse_list<const N: usize>(s: &str, what: &str) -> Result<[f64; N]> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        bail!(
+            "{what}: expected {N} comma-separated numbers, got {} in '{s}'",
+            parts.len()
+        );
+    }
+    let mut out = [0.0; N];
+    for (i, p) in parts.iter().enumerate() {
+        out[i] = p
+            .parse::<f64>()
+            .with_context(|| format!("{what}: '{p}' (item {}) is not a number", i + 1))?;
+        if !out[i].is_finite() {
+            bail!("{what}: item {} is not finite", i + 1);
+        }
+    }
+    Ok(out)
+}
+
+/// Everything `solve` needs, after merging the parameters file and the flags.
+pub struct ResolvedSolve {
+    pub params: Params,
+    pub flow: VelocityGradient,
+    pub a0: SymTensor,
+    pub t_end: f64,
+    pub output_interval: f64,
+    pub opts: IntegratorOptions,
+}
+
+pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
+    let file = match &args.params {
+        Some(p) => Some(Params::load(p)?),
+        None => None,
+    };
+    let model_name = match (args.model, &file) {
+        (Some(m), _) => m,
+        (None, Some(f)) => f.model.name,
+        (None, None) => bail!("--model is required (or --params FILE)"),
+    };
+    let aspect_ratio = match (args.aspect_ratio, &file) {
+        (Some(r), _) => r,
+        (None, Some(f)) => f.fiber.aspect_ratio,
+        (None, None) => bail!("--aspect-ratio is required (or --params FILE)"),
+    };
+    let mut fiber = file
+        .as_ref()
+        .map(|f| f.fiber.clone())
+        .unwrap_or(FiberParams {
+            aspect_ratio,
+            equivalent: Equivalent::Zhang,
+            volume_fraction: None,
+        });
+    fiber.aspect_ratio = aspect_ratio;
+    if let Some(e) = args.equivalent {
+        fiber.equivalent = e;
+    }
+    if args.volume_fraction.is_some() {
+        fiber.volume_fraction = args.volume_fraction;
+    }
+    // Model parameters: a file's values only apply if it describes the same model.
+    let same_model = file.as_ref().is_some_and(|f| f.model.name == model_name);
+    let mut model = match (&file, same_model) {
+        (Some(f), true) => f.model.clone(),
+        _ => ModelParams {
+            name: model_name,
+            ci: None,
+            kappa: None,
+            b: None,
+        },
+    };
+    model.name = model_name;
+    if let Some(ci) = &args.ci {
+        model.ci = Some(parse_ci_arg(ci).map_err(|e| anyhow::anyhow!("--ci: {e}"))?);
+    }
+    if model.ci.is_none() && model_name.uses_ci() {
+        if fiber.volume_fraction.is_none() {
+            bail!(
+                "model '{model_name}' needs --ci (a number, or auto/bay/pt with --volume-fraction)"
+            );
+        }
+        model.ci = Some(parse_ci_arg("auto").map_err(|e| anyhow::anyhow!(e))?);
+    }
+    if let Some(k) = args.kappa {
+        model.kappa = Some(k);
+    }
+    if model.kappa.is_none() && model_name.uses_kappa() {
+        bail!("model '{model_name}' needs --kappa (in (0, 1])");
+    }
+    if let Some(b) = &args.b {
+        model.b = Some(parse_list::<5>(b, "--b")?);
+    }
+    if model.b.is_none() && model_name.uses_b() {
+        bail!("model '{model_name}' needs --b b1,b2,b3,b4,b5");
+    }
+    let closure = ClosureParams {
+        name: args
+            .closure
+            .or(file.as_ref().map(|f| f.closure.name))
+            .unwrap_or_default(),
+    };
+    let flow = if let Some(l) = &args.velocity_gradient {
+        l.parse::<VelocityGradient>()?
+    } else if let Some(g) = args.shear_rate {
+        if !g.is_finite() {
+            bail!("--shear-rate must be finite");
+        }
+        VelocityGradient::simple_shear(g)
+    } else if let Some(fl) = file.as_ref().and_then(|f| f.flow.as_ref()) {
+        VelocityGradient::from_rows(fl.velocity_gradient)
+    } else {
+        VelocityGradient::simple_shear(1.0)
+    };
+    if !args.allow_compressible {
+        flow.check_traceless()
+            .context("pass --allow-compressible to accept it")?;
+    }
+    let a0 = if let Some(a) = &args.a0 {
+        SymTensor(parse_list::<6>(a, "--a0")?)
+    } else if let Some(i) = file.as_ref().and_then(|f| f.initial.as_ref()) {
+        SymTensor(i.a0)
+    } else {
+        SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    };
+    let solver = file
+        .as_ref()
+        .and_then(|f| f.solver.clone())
+        .unwrap_or_default();
+    let t_end = args.t_end.or(solver.t_end).context("--t-end is required")?;
+    if !(t_end.is_finite() && t_end > 0.0) {
+        bail!("--t-end must be > 0, got {t_end}");
+    }
+    let output_interval = args
+        .output_interval
+        .or(solver.output_interval)
+        .unwrap_or(t_end / 300.0);
+    if !(output_interval.is_finite() && output_interval > 0.0) {
+        bail!("--output-interval must be > 0, got {output_interval}");
+    }
+    let defaults = IntegratorOptions::default();
+    let opts = IntegratorOptions {
+        scheme: args.scheme.or(solver.scheme).unwrap_or(defaults.scheme),
+        dt: args.dt.or(solver.dt).unwrap_or(defaults.dt),
+        rtol: args.rtol.or(solver.rtol).unwrap_or(defaults.rtol),
+        atol: args.atol.or(solver.atol).unwrap_or(defaults.atol),
+        project: args.project,
+        ..defaults
+    };
+    if !(opts.dt.is_finite() && opts.dt > 0.0) {
+        bail!("--dt must be > 0, got {}", opts.dt);
+    }
+    if !(opts.rtol > 0.0 && opts.atol > 0.0) {
+        bail!("--rtol and --atol must be > 0");
+    }
+    let params = Params {
+        format: FORMAT,
+        fiber,
+        model,
+        closure,
+        flow: None,
+        initial: None,
+        solver: Some(SolverParams {
+            scheme: Some(opts.scheme),
+            t_end: Some(t_end),
+            ..Default::default()
+        }),
+        fit: None,
+    };
+    let origin = args
+        .params
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("command line"));
+    // Validate the merged description as if it were a file, naming the field.
+    params
+        .model_spec()
+        .map_err(|(field, message)| anyhow::anyhow!("{}: {field}: {message}", origin.display()))?;
+    Ok(ResolvedSolve {
+        params,
+        flow,
+        a0,
+        t_end,
+        output_interval,
+        opts,
+    })
+}
+
+/// Writes a trajectory as CSV (`t,A11,A12,A13,A22,A23,A33`).
+pub fn write_csv(w: &mut dyn Write, tr: &Trajectory) -> std::io::Result<()> {
+    writeln!(w, "t,{}", COMPONENT_NAMES.join(","))?;
+    for (t, a) in tr.times.iter().zip(tr.states.iter()) {
+        write!(w, "{t}")?;
+        for x in a.0 {
+            write!(w, ",{x}")?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+pub fn run(args: SolveArgs) -> Result<()> {
+    let r = resolve(&args)?;
+    let spec = r
+        .params
+        .model_spec()
+        .map_err(|(f, m)| anyhow::anyhow!("{f}: {m}"))?;
+    let problem = OrientationProblem::new(spec, r.params.closure.name, r.flow, r.a0)?;
+    let times = output_grid(r.t_end, r.output_interval);
+    let tr = problem.solve(&times, &r.opts)?;
+    let scheme = match r.opts.scheme {
+        Scheme::Dopri5 => format!("dopri5 (rtol {:e}, atol {:e})", r.opts.rtol, r.opts.atol),
+        s => format!("{s} (dt {})", r.opts.dt),
+    };
+    eprintln!(
+        "foamfit solve: model {} (aspect ratio {:.4}, C_I {:.4e}, kappa {}, b {:?}), closure {}, {}, L = {} , shear rate {:.4} 1/s, t_end {} s",
+        spec.kind,
+        spec.aspect_ratio,
+        spec.ci,
+        spec.kappa,
+        spec.b,
+        r.params.closure.name,
+        scheme,
+        r.flow,
+        r.flow.shear_rate(),
+        r.t_end
+    );
+    eprintln!("  {}", tr.report);
+    if let Some(last) = tr.states.last() {
+        eprintln!(
+            "  A({}) = [{}]",
+            r.t_end,
+            last.0
+                .iter()
+                .zip(COMPONENT_NAMES)
+                .map(|(x, n)| format!("{n} {x:.6}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    match &args.out {
+        Some(path) => {
+            foamfit::fsutil::write_atomic_with(path, |f| {
+                let mut w = std::io::BufWriter::new(f);
+                write_csv(&mut w, &tr)?;
+                w.flush()
+            })
+            .with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("  wrote {}", path.display());
+        }
+        None => {
+            let stdout = std::io::stdout();
+            let mut lock = stdout.lock();
+            write_csv(&mut lock, &tr)?;
+        }
+    }
+    if let Some(plot) = &args.plot {
+        plot_trajectory(
+            plot,
+            &tr,
+            &format!("{} ({})", spec.kind, r.params.closure.name),
+        )?;
+        eprintln!("  wrote {}", plot.display());
+    }
+    Ok(())
+}
+
+fn plot_trajectory(path: &Path, tr: &Trajectory, label: &str) -> Result<()> {
+    let _ = (path, tr, label);
+    bail!("--plot: plotting is not available in this build yet")
+}
