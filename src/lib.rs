@@ -17,6 +17,7 @@ pub mod fsutil;
 pub mod integrate;
 pub mod kinematics;
 pub mod material;
+pub mod micro;
 pub mod model;
 pub mod openfoam;
 pub mod params;
