@@ -15,7 +15,8 @@
 //!
 //! # Data handling
 //! Nothing here panics on data:
-//! * non-finite points (NaN, ±inf) are skipped, and a line is broken at them;
+//! * non-finite points (NaN, ±inf) are skipped, and a line is broken at them (a line needs
+//!   two consecutive finite points; use [`LineStyle::Markers`] for isolated points);
 //! * empty series/bands/panels are drawn as empty axes (range `0..1` when nothing at all is
 //!   finite);
 //! * a zero-width axis range (constant data, or an explicit `(v, v)`) is widened around `v`;
@@ -23,6 +24,11 @@
 //!
 //! Structural mistakes are errors ([`PlotError`]): an unsupported extension, no panels,
 //! `cols == 0`, mismatched vector lengths, explicit ranges that are non-finite or reversed.
+//!
+//! # Known limitation
+//! In PNG output, plotters 0.3.7's `ab_glyph` text path ignores each glyph's left side
+//! bearing, so letter spacing is slightly uneven (readable, but e.g. `FT (fit)` looks tight).
+//! SVG output is unaffected (text is stored as text and laid out by the viewer).
 //!
 //! # Colours
 //! [`Color`] follows the colour language of the paper's figures: black for data/CT, grey for
@@ -855,23 +861,45 @@ fn minmax(vals: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
         })
 }
 
-/// Tick label formatter for an axis spanning `lo..hi`.
-fn tick_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+/// The tick step plotters uses for `max_points` labels over `lo..hi` (the smallest step of the
+/// form {1, 2, 5} x 10^k that gives at most `max_points` aligned ticks).
+fn tick_step(lo: f64, hi: f64, max_points: usize) -> f64 {
+    let span = hi - lo;
+    if !positive(span) || max_points == 0 {
+        return 1.0;
+    }
+    let count = |step: f64| ((hi / step).floor() - (lo / step).ceil() + 1.0).max(0.0);
+    let top = span.log10().ceil() as i32 + 1;
+    let mut best = 10f64.powi(top);
+    for e in (top - 15..top).rev() {
+        for m in [5.0, 2.0, 1.0] {
+            let step = m * 10f64.powi(e);
+            if count(step) > max_points as f64 {
+                return best;
+            }
+            best = step;
+        }
+    }
+    best
+}
+
+/// Tick label formatter for an axis spanning `lo..hi` with at most `max_points` labels: as
+/// many decimals as the tick step needs, scientific notation for very small/large values.
+fn tick_formatter(lo: f64, hi: f64, max_points: usize) -> impl Fn(&f64) -> String {
     let span = (hi - lo).abs();
+    let step = tick_step(lo, hi, max_points);
+    let step_exp = step.log10().floor() as i32;
     let mag = lo.abs().max(hi.abs());
     let sci = mag >= 1e5 || (mag > 0.0 && mag < 1e-3);
-    let decimals = if span > 0.0 {
-        (-(span / 10.0).log10().floor()).clamp(0.0, 12.0) as usize
-    } else {
-        2
-    };
+    let decimals = (-step_exp).clamp(0, 12) as usize;
+    let sci_decimals = (mag.log10().floor() as i32 - step_exp).clamp(0, 12) as usize;
     move |v: &f64| {
         let v = if v.abs() < span * 1e-9 { 0.0 } else { *v };
         if sci {
             if v == 0.0 {
                 "0".to_string()
             } else {
-                format!("{v:.1e}")
+                format!("{:.*e}", sci_decimals, v)
             }
         } else {
             format!("{:.*}", decimals, v + 0.0)
@@ -1032,6 +1060,8 @@ fn draw_styled_line<DB: DrawingBackend>(
 }
 
 const LINE_WIDTH: u32 = 2;
+const PANEL_TICKS: usize = 8;
+const BAR_TICKS: usize = 10;
 const MARKER_RADIUS: i32 = 3;
 
 fn draw_legend<DB: DrawingBackend>(
@@ -1196,16 +1226,17 @@ impl<'a> PreparedPanel<'a> {
         let mut chart = builder
             .build_cartesian_2d(self.x.0..self.x.1, self.y.0..self.y.1)
             .map_err(render_err)?;
-        let xf = tick_formatter(self.x.0, self.x.1);
-        let yf = tick_formatter(self.y.0, self.y.1);
+        let xf = tick_formatter(self.x.0, self.x.1, PANEL_TICKS);
+        let yf = tick_formatter(self.y.0, self.y.1, PANEL_TICKS);
         chart
             .configure_mesh()
             .x_desc(p.x_label.as_str())
             .y_desc(p.y_label.as_str())
             .label_style(text_style(14.0))
             .axis_desc_style(text_style(16.0))
-            .x_labels(8)
-            .y_labels(8)
+            .x_labels(PANEL_TICKS)
+            .y_labels(PANEL_TICKS)
+            .max_light_lines(1)
             .x_label_formatter(&xf)
             .y_label_formatter(&yf)
             .bold_line_style(RGBColor(215, 215, 215).stroke_width(1))
@@ -1363,7 +1394,7 @@ impl Figure for BarFigure<'_> {
         let mut chart = builder
             .build_cartesian_2d(0.0..x_hi, lo..hi)
             .map_err(render_err)?;
-        let yf = tick_formatter(lo, hi);
+        let yf = tick_formatter(lo, hi, BAR_TICKS);
         chart
             .configure_mesh()
             .disable_x_mesh()
@@ -1371,7 +1402,8 @@ impl Figure for BarFigure<'_> {
             .y_desc(self.y_label)
             .label_style(text_style(14.0))
             .axis_desc_style(text_style(16.0))
-            .y_labels(10)
+            .y_labels(BAR_TICKS)
+            .max_light_lines(1)
             .y_label_formatter(&yf)
             .bold_line_style(RGBColor(215, 215, 215).stroke_width(1))
             .light_line_style(RGBColor(240, 240, 240).stroke_width(1))
@@ -1545,13 +1577,22 @@ mod tests {
 
     #[test]
     fn tick_labels() {
-        let f = tick_formatter(0.0, 1.0);
+        assert_eq!(tick_step(0.0, 1.0, 8), 0.2);
+        assert_eq!(tick_step(0.0, 1.0, 11), 0.1);
+        assert_eq!(tick_step(0.0, 0.0081, 10), 0.001);
+        assert_eq!(tick_step(0.3, 0.8, 8), 0.1);
+        assert_eq!(tick_step(0.0, 0.0, 8), 1.0);
+        let f = tick_formatter(0.0, 1.0, 8);
         assert_eq!(f(&0.2), "0.2");
         assert_eq!(f(&-0.0), "0.0");
-        let f = tick_formatter(0.0, 2e-4);
+        let f = tick_formatter(-0.04, 0.16, 8);
+        assert_eq!(f(&0.05), "0.05");
+        let f = tick_formatter(0.0, 2e-4, 8);
         assert_eq!(f(&1e-4), "1.0e-4");
-        let f = tick_formatter(0.0, 200.0);
+        let f = tick_formatter(0.0, 200.0, 8);
         assert_eq!(f(&50.0), "50");
+        let f = tick_formatter(1e6, 1.2e6, 8);
+        assert_eq!(f(&1.05e6), "1.05e6");
     }
 
     #[test]
