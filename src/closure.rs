@@ -429,7 +429,9 @@ mod tests {
         // Random physical states: A = sum of w_n p_n p_n with random weights and directions.
         let mut seed = 99u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..200 {
@@ -449,8 +451,16 @@ mod tests {
     #[test]
     fn ibof5_published_value_at_uniaxial() {
         let a4 = Ibof5.a4(&SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
-        assert!((a4.get(0, 0, 0, 0) - 1.000311).abs() < 5e-7, "{}", a4.get(0, 0, 0, 0));
-        assert!((a4.get(0, 0, 1, 1) + 1.555e-4).abs() < 5e-8, "{}", a4.get(0, 0, 1, 1));
+        assert!(
+            (a4.get(0, 0, 0, 0) - 1.000311).abs() < 5e-7,
+            "{}",
+            a4.get(0, 0, 0, 0)
+        );
+        assert!(
+            (a4.get(0, 0, 1, 1) + 1.555e-4).abs() < 5e-8,
+            "{}",
+            a4.get(0, 0, 1, 1)
+        );
         assert!((a4.get(0, 1, 0, 1) + 1.555e-4).abs() < 5e-8);
     }
 
@@ -514,7 +524,11 @@ mod tests {
         }
         // IBOF5 and ORW3 are fits: close to exact at both ends.
         for c in [&Ibof5 as &dyn Closure, &Orw3] {
-            assert!((c.a4(&iso).get(0, 0, 0, 0) - 0.2).abs() < 2e-3, "{}", c.name());
+            assert!(
+                (c.a4(&iso).get(0, 0, 0, 0) - 0.2).abs() < 2e-3,
+                "{}",
+                c.name()
+            );
             let al = c.a4(&SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
             assert!((al.get(0, 0, 0, 0) - 1.0).abs() < 2e-3, "{}", c.name());
         }
@@ -542,9 +556,8 @@ mod tests {
         for kind in ClosureKind::ALL {
             let c = kind.build();
             let lhs = c.a4(&ar).ddot(&dr);
-            let rhs = SymTensor::from_matrix_sym(
-                &(r * c.a4(&a).ddot(&d).to_matrix() * r.transpose()),
-            );
+            let rhs =
+                SymTensor::from_matrix_sym(&(r * c.a4(&a).ddot(&d).to_matrix() * r.transpose()));
             assert!(lhs.max_abs_diff(&rhs) < 1e-12, "{kind}");
         }
         let _ = PAIRS;

@@ -58,7 +58,9 @@ impl FromStr for Scheme {
             "euler" => Ok(Scheme::Euler),
             "rk4" => Ok(Scheme::Rk4),
             "dopri5" => Ok(Scheme::Dopri5),
-            _ => Err(format!("unknown scheme '{s}' (expected euler, rk4 or dopri5)")),
+            _ => Err(format!(
+                "unknown scheme '{s}' (expected euler, rk4 or dopri5)"
+            )),
         }
     }
 }
@@ -147,7 +149,11 @@ pub struct Trajectory {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
     #[error("A left the physical set at t = {t:.6} s: {reason}; A = [{}] (use --project to clip and renormalise, or a smaller step)", fmt_a(.a))]
-    Unphysical { t: f64, reason: String, a: SymTensor },
+    Unphysical {
+        t: f64,
+        reason: String,
+        a: SymTensor,
+    },
     #[error("step size underflow at t = {t:.6} s (h = {h:.3e}): the problem is too stiff for dopri5 at this tolerance")]
     StepSizeUnderflow { t: f64, h: f64 },
     #[error("more than {max_steps} steps before t = {t:.6} s; raise the step, loosen the tolerance or shorten the run")]
@@ -298,7 +304,14 @@ where
 
 /// Cubic Hermite interpolation on `[t0, t0 + h]` with end values and slopes.
 #[inline]
-fn hermite(y0: &[f64; 6], f0: &[f64; 6], y1: &[f64; 6], f1: &[f64; 6], h: f64, th: f64) -> [f64; 6] {
+fn hermite(
+    y0: &[f64; 6],
+    f0: &[f64; 6],
+    y1: &[f64; 6],
+    f1: &[f64; 6],
+    h: f64,
+    th: f64,
+) -> [f64; 6] {
     let h00 = (1.0 + 2.0 * th) * (1.0 - th) * (1.0 - th);
     let h10 = th * (1.0 - th) * (1.0 - th);
     let h01 = th * th * (3.0 - 2.0 * th);
@@ -341,19 +354,36 @@ fn fixed_step(
         next_out += 1;
     }
     for n in 0..n_steps {
-        let t_new = if n + 1 == n_steps { t_end } else { (n + 1) as f64 * dt };
+        let t_new = if n + 1 == n_steps {
+            t_end
+        } else {
+            (n + 1) as f64 * dt
+        };
         let h = t_new - t;
         let mut y_new = match opts.scheme {
             Scheme::Euler => axpy(&y, h, &[(1.0, &fy)]),
             _ => {
                 let k1 = fy;
-                let k2 = f(t + 0.5 * h, &axpy(&y, 0.5 * h, &[(1.0, &k1)]), &mut mon.report);
-                let k3 = f(t + 0.5 * h, &axpy(&y, 0.5 * h, &[(1.0, &k2)]), &mut mon.report);
+                let k2 = f(
+                    t + 0.5 * h,
+                    &axpy(&y, 0.5 * h, &[(1.0, &k1)]),
+                    &mut mon.report,
+                );
+                let k3 = f(
+                    t + 0.5 * h,
+                    &axpy(&y, 0.5 * h, &[(1.0, &k2)]),
+                    &mut mon.report,
+                );
                 let k4 = f(t + h, &axpy(&y, h, &[(1.0, &k3)]), &mut mon.report);
                 axpy(
                     &y,
                     h,
-                    &[(1.0 / 6.0, &k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)],
+                    &[
+                        (1.0 / 6.0, &k1),
+                        (1.0 / 3.0, &k2),
+                        (1.0 / 3.0, &k3),
+                        (1.0 / 6.0, &k4),
+                    ],
                 )
             }
         };
@@ -466,7 +496,11 @@ fn dopri5(
     // Initial step (Hairer's HINIT).
     let d0 = norm(&y, &y, rtol, atol);
     let d1 = norm(&k1, &y, rtol, atol);
-    let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    let mut h = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
     h = h.min(t_end);
     let y1 = axpy(&y, h, &[(1.0, &k1)]);
     let f1 = f(t + h, &y1, &mut mon.report);
@@ -500,7 +534,11 @@ fn dopri5(
             h = t_end - t;
         }
         let k2 = f(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]), &mut mon.report);
-        let k3 = f(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]), &mut mon.report);
+        let k3 = f(
+            t + C3 * h,
+            &axpy(&y, h, &[(A31, &k1), (A32, &k2)]),
+            &mut mon.report,
+        );
         let k4 = f(
             t + C4 * h,
             &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
@@ -513,7 +551,11 @@ fn dopri5(
         );
         let k6 = f(
             t + h,
-            &axpy(&y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+            &axpy(
+                &y,
+                h,
+                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+            ),
             &mut mon.report,
         );
         let y_new = axpy(
@@ -524,8 +566,8 @@ fn dopri5(
         let k7 = f(t + h, &y_new, &mut mon.report);
         let mut err = [0.0; 6];
         for i in 0..6 {
-            err[i] = h
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            err[i] =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         let e = error_norm(&y, &y_new, &err, rtol, atol);
         if !e.is_finite() {
@@ -574,8 +616,7 @@ fn dopri5(
                         let th1 = 1.0 - th;
                         let mut v = [0.0; 6];
                         for i in 0..6 {
-                            v[i] = y[i]
-                                + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
+                            v[i] = y[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
                         }
                         out.push(v);
                     }
@@ -585,7 +626,11 @@ fn dopri5(
             y = y_acc;
             t = t_new;
             // FSAL: k7 is f at the new point unless the state was projected.
-            k1 = if projected { f(t, &y, &mut mon.report) } else { k7 };
+            k1 = if projected {
+                f(t, &y, &mut mon.report)
+            } else {
+                k7
+            };
             let fac = if last_rejected { fac.max(1.0) } else { fac };
             h /= fac;
             last_rejected = false;
@@ -642,7 +687,11 @@ mod tests {
         for scheme in [Scheme::Euler, Scheme::Rk4] {
             let mut e = vec![];
             for dt in [0.02, 0.01] {
-                let opts = IntegratorOptions { scheme, dt, ..Default::default() };
+                let opts = IntegratorOptions {
+                    scheme,
+                    dt,
+                    ..Default::default()
+                };
                 let tr = integrate(relax, a0, &times, &opts).unwrap();
                 e.push(tr.states.last().unwrap().max_abs_diff(&exact(2.0)));
             }
@@ -657,10 +706,17 @@ mod tests {
         let a0 = SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         let times: Vec<f64> = (0..=37).map(|i| i as f64 * 0.27).collect();
         for rtol in [1e-6, 1e-9, 1e-12] {
-            let opts = IntegratorOptions { rtol, atol: rtol * 1e-2, ..Default::default() };
+            let opts = IntegratorOptions {
+                rtol,
+                atol: rtol * 1e-2,
+                ..Default::default()
+            };
             let tr = integrate(relax, a0, &times, &opts).unwrap();
             for (t, a) in tr.times.iter().zip(tr.states.iter()) {
-                assert!(a.max_abs_diff(&exact(*t)) < 50.0 * rtol, "rtol {rtol} t {t}");
+                assert!(
+                    a.max_abs_diff(&exact(*t)) < 50.0 * rtol,
+                    "rtol {rtol} t {t}"
+                );
             }
             assert_eq!(tr.states.len(), times.len());
             assert!(tr.report.max_trace_drift < 1e-14);
@@ -672,7 +728,11 @@ mod tests {
         // Drives A11 negative: dA/dt = -2 e1e1 + 2 e2e2 (trace-free).
         let rhs = |_t: f64, _a: &SymTensor| SymTensor([-2.0, 0.0, 0.0, 2.0, 0.0, 0.0]);
         let a0 = SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-        let opts = IntegratorOptions { scheme: Scheme::Euler, dt: 0.01, ..Default::default() };
+        let opts = IntegratorOptions {
+            scheme: Scheme::Euler,
+            dt: 0.01,
+            ..Default::default()
+        };
         let err = integrate(rhs, a0, &[0.0, 1.0], &opts).unwrap_err();
         match &err {
             SolveError::Unphysical { t, .. } => assert!((*t - 0.51).abs() < 1e-9, "{t}"),
@@ -680,7 +740,10 @@ mod tests {
         }
         assert!(err.to_string().contains("t = 0.51"));
         // With projection it runs through and counts.
-        let opts = IntegratorOptions { project: true, ..opts };
+        let opts = IntegratorOptions {
+            project: true,
+            ..opts
+        };
         let tr = integrate(rhs, a0, &[0.0, 1.0], &opts).unwrap();
         assert!(tr.report.projections > 0);
         let last = tr.states.last().unwrap();
@@ -692,7 +755,10 @@ mod tests {
         let rhs = |_t: f64, _a: &SymTensor| SymTensor([f64::NAN; 6]);
         let a0 = SymTensor::isotropic();
         for scheme in [Scheme::Euler, Scheme::Rk4] {
-            let opts = IntegratorOptions { scheme, ..Default::default() };
+            let opts = IntegratorOptions {
+                scheme,
+                ..Default::default()
+            };
             assert!(matches!(
                 integrate(rhs, a0, &[0.0, 1.0], &opts),
                 Err(SolveError::Unphysical { .. })
@@ -705,7 +771,11 @@ mod tests {
     #[test]
     fn settings_are_checked() {
         let a0 = SymTensor::isotropic();
-        let bad_dt = IntegratorOptions { scheme: Scheme::Euler, dt: 0.0, ..Default::default() };
+        let bad_dt = IntegratorOptions {
+            scheme: Scheme::Euler,
+            dt: 0.0,
+            ..Default::default()
+        };
         assert!(integrate(relax, a0, &[0.0, 1.0], &bad_dt).is_err());
         assert!(integrate(relax, a0, &[1.0, 0.5], &IntegratorOptions::default()).is_err());
         assert!(integrate(relax, a0, &[], &IntegratorOptions::default()).is_err());

@@ -30,7 +30,11 @@ pub enum KinematicsError {
     #[error("velocity gradient: expected 'L11,L12,L13;L21,L22,L23;L31,L32,L33' (3 rows of 3 numbers separated by ';' and ','), got '{0}'")]
     Format(String),
     #[error("velocity gradient: '{value}' (row {row}, column {col}) is not a number")]
-    Number { value: String, row: usize, col: usize },
+    Number {
+        value: String,
+        row: usize,
+        col: usize,
+    },
     #[error("velocity gradient: component L{row}{col} = {value} is not finite")]
     NotFinite { value: f64, row: usize, col: usize },
     #[error("velocity gradient is not traceless (tr L = {trace:e}): the flow is not incompressible. Orientation models assume tr L = 0; allow it explicitly if intended")]

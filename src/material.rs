@@ -45,7 +45,9 @@ impl FromStr for Equivalent {
         match s.to_ascii_lowercase().as_str() {
             "zhang" => Ok(Equivalent::Zhang),
             "none" => Ok(Equivalent::None),
-            _ => Err(format!("unknown equivalent aspect ratio rule '{s}' (expected zhang or none)")),
+            _ => Err(format!(
+                "unknown equivalent aspect ratio rule '{s}' (expected zhang or none)"
+            )),
         }
     }
 }

@@ -47,6 +47,30 @@ pub fn shape_factor(aspect_ratio: f64) -> f64 {
     (r2 - 1.0) / (r2 + 1.0)
 }
 
+/// The closure evaluated as a homogeneous function of degree one,
+/// `A4(A) = tr(A) A4_closure(A / tr A)`.
+///
+/// Closures are fitted for `tr A = 1` and contract to `A` only there; evaluated at
+/// `tr A = 1 + e` their contraction error feeds back into `d(tr A)/dt` and, in elongational
+/// flow with IBOF5, roundoff-level drift grows exponentially (seen: 1e-16 to 1e-6 in 120 s).
+/// Scaling keeps `A4:I = A` for any trace, so `tr(DA/Dt) = 0` holds exactly for Jeffery and
+/// the diffusion terms damp any drift. At `tr A = 1` it changes nothing.
+#[inline]
+pub fn closure_a4(closure: &dyn Closure, a: &SymTensor) -> crate::tensor::Tensor4 {
+    let t = a.trace();
+    if t > 0.0 && t != 1.0 {
+        let mut a4 = closure.a4(&a.scale(1.0 / t));
+        for row in a4.0.iter_mut() {
+            for v in row.iter_mut() {
+                *v *= t;
+            }
+        }
+        a4
+    } else {
+        closure.a4(a)
+    }
+}
+
 /// `M.A + (M.A)^T` for a general 3x3 `M` and symmetric `A`, which is `W.A - A.W` for an
 /// antisymmetric `W` and `D.A + A.D` for a symmetric `D`.
 #[inline]
@@ -111,7 +135,7 @@ impl OrientationModel for Jeffery {
         "jeffery"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure.a4(a).ddot(flow.d());
+        let a4d = closure_a4(closure, a).ddot(flow.d());
         jeffery_with(a, flow, self.xi, &a4d)
     }
 }
@@ -128,13 +152,15 @@ impl OrientationModel for FolgarTucker {
         "ft"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure.a4(a).ddot(flow.d());
+        let a4d = closure_a4(closure, a).ddot(flow.d());
         let jeff = jeffery_with(a, flow, self.xi, &a4d);
         let gd = flow.shear_rate();
         if gd < NO_FLOW_SHEAR_RATE {
             return jeff;
         }
-        let diffusion = SymTensor::IDENTITY.sub(&a.scale(3.0)).scale(2.0 * self.ci * gd);
+        let diffusion = SymTensor::IDENTITY
+            .sub(&a.scale(3.0))
+            .scale(2.0 * self.ci * gd);
         jeff.add(&diffusion)
     }
 }
@@ -152,7 +178,7 @@ impl OrientationModel for Rsc {
         "rsc"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure.a4(a).ddot(flow.d());
+        let a4d = closure_a4(closure, a).ddot(flow.d());
         let e = symmetric_eigen(a);
         let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
         let jeff = jeffery_with(a, flow, self.xi, &q);
@@ -195,7 +221,7 @@ impl OrientationModel for ArdRsc {
         "ard-rsc"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4 = closure.a4(a);
+        let a4 = closure_a4(closure, a);
         let e = symmetric_eigen(a);
         let a4d = a4.ddot(flow.d());
         let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
@@ -277,7 +303,9 @@ impl FromStr for ModelKind {
         ModelKind::ALL
             .into_iter()
             .find(|k| k.name() == s.to_ascii_lowercase())
-            .ok_or_else(|| format!("unknown model '{s}' (expected one of: jeffery, ft, rsc, ard-rsc)"))
+            .ok_or_else(|| {
+                format!("unknown model '{s}' (expected one of: jeffery, ft, rsc, ard-rsc)")
+            })
     }
 }
 
@@ -362,7 +390,9 @@ mod tests {
     fn random_states(n: usize, seed: u64) -> Vec<SymTensor> {
         let mut s = seed;
         let mut rnd = move || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         (0..n)
@@ -371,7 +401,8 @@ mod tests {
                 let mut wsum = 0.0;
                 for _ in 0..3 {
                     let w = rnd();
-                    a = a.add(&SymTensor::aligned([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).scale(w));
+                    a = a
+                        .add(&SymTensor::aligned([rnd() - 0.5, rnd() - 0.5, rnd() - 0.5]).scale(w));
                     wsum += w;
                 }
                 a.scale(1.0 / wsum)
@@ -420,7 +451,11 @@ mod tests {
                 let models: [Box<dyn OrientationModel>; 4] = [
                     Box::new(Jeffery { xi: 0.9 }),
                     Box::new(FolgarTucker { xi: 0.9, ci: 0.01 }),
-                    Box::new(Rsc { xi: 0.9, ci: 0.01, kappa: 0.2 }),
+                    Box::new(Rsc {
+                        xi: 0.9,
+                        ci: 0.01,
+                        kappa: 0.2,
+                    }),
                     Box::new(ArdRsc {
                         xi: 0.9,
                         kappa: 1.0 / 30.0,
@@ -429,7 +464,11 @@ mod tests {
                 ];
                 for m in models.iter() {
                     let r = m.rate(&a, &flow, &Ibof5);
-                    assert!(r.trace().abs() < 1e-13 * (1.0 + flow.shear_rate()), "{}", m.name());
+                    assert!(
+                        r.trace().abs() < 1e-13 * (1.0 + flow.shear_rate()),
+                        "{}",
+                        m.name()
+                    );
                     assert!(r.is_finite());
                 }
             }
@@ -481,9 +520,20 @@ mod tests {
         );
         assert!(ModelSpec { kappa: 0.0, ..base }.validate().is_err());
         assert!(ModelSpec { kappa: 1.5, ..base }.validate().is_err());
-        assert!(ModelSpec { aspect_ratio: 0.5, ..base }.validate().is_err());
+        assert!(ModelSpec {
+            aspect_ratio: 0.5,
+            ..base
+        }
+        .validate()
+        .is_err());
         // Jeffery ignores C_I.
-        assert!(ModelSpec { kind: ModelKind::Jeffery, ci: -1.0, ..base }.validate().is_ok());
+        assert!(ModelSpec {
+            kind: ModelKind::Jeffery,
+            ci: -1.0,
+            ..base
+        }
+        .validate()
+        .is_ok());
         assert!("ard-rsc".parse::<ModelKind>().unwrap() == ModelKind::ArdRsc);
         assert!("iard".parse::<ModelKind>().is_err());
     }

@@ -178,15 +178,19 @@ impl Params {
             return Err(ParamsError::Invalid {
                 path: origin.to_path_buf(),
                 field: "format".into(),
-                message: format!("this foamfit reads format {FORMAT}, the file has {}", p.format),
+                message: format!(
+                    "this foamfit reads format {FORMAT}, the file has {}",
+                    p.format
+                ),
             });
         }
         // Resolve once so every problem is reported at load time.
-        p.model_spec().map_err(|(field, message)| ParamsError::Invalid {
-            path: origin.to_path_buf(),
-            field,
-            message,
-        })?;
+        p.model_spec()
+            .map_err(|(field, message)| ParamsError::Invalid {
+                path: origin.to_path_buf(),
+                field,
+                message,
+            })?;
         Ok(p)
     }
 
@@ -218,16 +222,22 @@ impl Params {
             0.0
         };
         let kappa = if kind.uses_kappa() {
-            self.model
-                .kappa
-                .ok_or_else(|| ("model.kappa".to_string(), format!("model '{kind}' needs kappa")))?
+            self.model.kappa.ok_or_else(|| {
+                (
+                    "model.kappa".to_string(),
+                    format!("model '{kind}' needs kappa"),
+                )
+            })?
         } else {
             1.0
         };
         let b = if kind.uses_b() {
-            self.model
-                .b
-                .ok_or_else(|| ("model.b".to_string(), format!("model '{kind}' needs b = [b1, b2, b3, b4, b5]")))?
+            self.model.b.ok_or_else(|| {
+                (
+                    "model.b".to_string(),
+                    format!("model '{kind}' needs b = [b1, b2, b3, b4, b5]"),
+                )
+            })?
         } else {
             [0.0; 5]
         };
@@ -271,9 +281,8 @@ pub fn resolve_ci(c: &CiParam, r: f64, volume_fraction: Option<f64>) -> Result<f
         CiParam::Value(v) => Ok(*v),
         CiParam::Correlation(name) => {
             let corr = parse_ci_correlation(name)?;
-            let phi = volume_fraction.ok_or_else(|| {
-                format!("ci = '{}' needs the fiber volume fraction", corr.name())
-            })?;
+            let phi = volume_fraction
+                .ok_or_else(|| format!("ci = '{}' needs the fiber volume fraction", corr.name()))?;
             Ok(corr.evaluate(phi, r))
         }
     }
@@ -329,7 +338,10 @@ name = "ibof5"
         let mut p = Params::parse(EXAMPLE, Path::new("p.toml")).unwrap();
         let mut details = toml::Table::new();
         details.insert("seed".into(), toml::Value::Integer(7));
-        p.fit = Some(FitRecord { mse6: 1.5e-4, details });
+        p.fit = Some(FitRecord {
+            mse6: 1.5e-4,
+            details,
+        });
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("out.toml");
         p.save(&path, "written by a test").unwrap();
@@ -340,28 +352,44 @@ name = "ibof5"
     #[test]
     fn errors_name_file_line_and_field() {
         let bad = EXAMPLE.replace("aspect_ratio = 22.16", "aspect_ratio = \"long\"");
-        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
-        assert!(e.contains("p.toml") && e.contains("line 4") && e.contains("aspect_ratio"), "{e}");
+        let e = Params::parse(&bad, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("p.toml") && e.contains("line 4") && e.contains("aspect_ratio"),
+            "{e}"
+        );
         let bad = EXAMPLE.replace("ci = \"bay\"", "ci = -0.1");
-        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        let e = Params::parse(&bad, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("model.ci"), "{e}");
         let bad = EXAMPLE.replace("name = \"ft\"", "name = \"rsc\"");
-        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        let e = Params::parse(&bad, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("model.kappa"), "{e}");
         let bad = EXAMPLE.replace("format = 1", "format = 2");
         assert!(Params::parse(&bad, Path::new("p.toml")).is_err());
         let bad = EXAMPLE.replace("[closure]", "[closure]\nfoo = 1");
-        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        let e = Params::parse(&bad, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("foo"), "{e}");
         let bad = EXAMPLE.replace("volume_fraction = 0.1\n", "");
-        let e = Params::parse(&bad, Path::new("p.toml")).unwrap_err().to_string();
+        let e = Params::parse(&bad, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("volume fraction"), "{e}");
     }
 
     #[test]
     fn ci_arg() {
         assert_eq!(parse_ci_arg("0.01").unwrap(), CiParam::Value(0.01));
-        assert_eq!(parse_ci_arg("Bay").unwrap(), CiParam::Correlation("bay".into()));
+        assert_eq!(
+            parse_ci_arg("Bay").unwrap(),
+            CiParam::Correlation("bay".into())
+        );
         assert!(parse_ci_arg("lots").is_err());
     }
 }

@@ -230,7 +230,9 @@ pub fn symmetric_eigen(a: &SymTensor) -> SymEigen {
     }
     let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut sweeps = 0;
-    let scale = (m[0][0] * m[0][0] + m[1][1] * m[1][1] + m[2][2] * m[2][2]
+    let scale = (m[0][0] * m[0][0]
+        + m[1][1] * m[1][1]
+        + m[2][2] * m[2][2]
         + 2.0 * (m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][2] * m[1][2]))
         .sqrt();
     let tiny = f64::EPSILON * f64::EPSILON * scale.max(f64::MIN_POSITIVE);
@@ -343,7 +345,9 @@ mod tests {
     fn random_inputs_converge_quickly() {
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for _ in 0..2000 {

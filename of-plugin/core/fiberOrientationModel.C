@@ -1,0 +1,423 @@
+/*---------------------------------------------------------------------------*\
+  foamfit: fiber orientation for OpenFOAM v1912
+-------------------------------------------------------------------------------
+License
+    MIT (see the foamfit repository). Built against OpenFOAM (GPL v3).
+
+\*---------------------------------------------------------------------------*/
+
+#include "fiberOrientationModel.H"
+#include "fiberTensorOps.H"
+#include "error.H"
+
+#include <cctype>
+#include <cmath>
+
+using namespace Foam::fiberOps;
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+const Foam::scalar Foam::fiberOrientationModel::noFlowShearRate = 1e-100;
+
+
+// * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
+
+namespace
+{
+
+const Foam::symmTensor unitTensor(1, 0, 0, 1, 0, 1);
+
+// W.A - A.W + xi (D.A + A.D - 2 Q)
+inline Foam::symmTensor jefferyWith
+(
+    const Foam::symmTensor& A,
+    const double W[3][3],
+    const Foam::symmTensor& D,
+    const double xi,
+    const Foam::symmTensor& Q
+)
+{
+    const Foam::symmTensor rot = productPlusTranspose(W, A);
+    double d[3][3];
+    full(D, d);
+    const Foam::symmTensor stretch =
+        sub(productPlusTranspose(d, A), scale(Q, 2.0));
+    return add(rot, scale(stretch, xi));
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * Static Member Functions * * * * * * * * * * * * //
+
+Foam::fiberOrientationModel::modelType
+Foam::fiberOrientationModel::modelTypeFromName(const word& name)
+{
+    std::string lower(name);
+    for (char& c : lower)
+    {
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    if (lower == "ft" || lower == "folgar-tucker" || lower == "folgartucker")
+    {
+        return modelType::FT;
+    }
+    if (lower == "rsc")
+    {
+        return modelType::RSC;
+    }
+    if (lower == "ard-rsc" || lower == "ardrsc" || lower == "ard_rsc")
+    {
+        return modelType::ARD_RSC;
+    }
+    if (lower == "jeffery")
+    {
+        return modelType::Jeffery;
+    }
+
+    FatalErrorInFunction
+        << "Unknown fiber orientation model '" << name << "'" << nl
+        << "    Valid models: FT RSC ARD-RSC Jeffery (case-insensitive)"
+        << exit(FatalError);
+
+    return modelType::FT;
+}
+
+
+Foam::word Foam::fiberOrientationModel::modelTypeName(const modelType model)
+{
+    switch (model)
+    {
+        case modelType::Jeffery: return "Jeffery";
+        case modelType::FT: return "FT";
+        case modelType::RSC: return "RSC";
+        case modelType::ARD_RSC: return "ARD-RSC";
+    }
+    return "unknown";
+}
+
+
+Foam::scalar Foam::fiberOrientationModel::shapeFactor(const scalar r)
+{
+    const double r2 = r*r;
+    return (r2 - 1.0)/(r2 + 1.0);
+}
+
+
+Foam::symmTensor Foam::fiberOrientationModel::spectralContraction
+(
+    const fiberEigen& eig,
+    const FixedList<scalar, 3>& weights,
+    const symmTensor& B
+)
+{
+    double r[6] = {0, 0, 0, 0, 0, 0};
+    for (int n = 0; n < 3; ++n)
+    {
+        const vector& v = eig.vectors[n];
+        double bvv = 0.0;
+        for (int s = 0; s < 6; ++s)
+        {
+            const int i = pairs[s][0];
+            const int j = pairs[s][1];
+            const double f = (i == j) ? 1.0 : 2.0;
+            bvv += f*B[s]*v[i]*v[j];
+        }
+        const double c = weights[n]*bvv;
+        for (int s = 0; s < 6; ++s)
+        {
+            r[s] += c*v[pairs[s][0]]*v[pairs[s][1]];
+        }
+    }
+    return symmTensor(r[0], r[1], r[2], r[3], r[4], r[5]);
+}
+
+
+Foam::symmTensor Foam::fiberOrientationModel::rscTerm
+(
+    const fiberEigen& eig,
+    const symmTensor& A4B,
+    const symmTensor& B,
+    const scalar kappa
+)
+{
+    if (kappa == 1.0)
+    {
+        return A4B;
+    }
+    static const FixedList<scalar, 3> ones(1.0);
+    const symmTensor L4B = spectralContraction(eig, eig.values, B);
+    const symmTensor M4X = spectralContraction(eig, ones, A4B);
+    return add(A4B, scale(sub(L4B, M4X), 1.0 - kappa));
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::fiberOrientationModel::fiberOrientationModel
+(
+    const modelType model,
+    const scalar xi,
+    const scalar CI,
+    const scalar kappa,
+    const FixedList<scalar, 5>& b
+)
+:
+    model_(model),
+    xi_(xi),
+    CI_(CI),
+    kappa_(kappa),
+    b_(b)
+{
+    validate();
+}
+
+
+Foam::fiberOrientationModel::fiberOrientationModel(const dictionary& dict)
+:
+    model_(modelTypeFromName(dict.get<word>("model"))),
+    xi_(0),
+    CI_(0),
+    kappa_(1),
+    b_(scalar(0))
+{
+    const bool hasR = dict.found("aspectRatio");
+    const bool hasXi = dict.found("xi");
+    if (hasR == hasXi)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Give exactly one of 'aspectRatio' (effective aspect ratio)"
+            << " or 'xi' (shape factor)" << exit(FatalIOError);
+    }
+    if (hasR)
+    {
+        const scalar r = dict.get<scalar>("aspectRatio");
+        if (!(std::isfinite(r) && r >= 1))
+        {
+            FatalIOErrorInFunction(dict)
+                << "aspectRatio must be finite and >= 1, got " << r
+                << exit(FatalIOError);
+        }
+        xi_ = shapeFactor(r);
+    }
+    else
+    {
+        xi_ = dict.get<scalar>("xi");
+    }
+
+    if (model_ == modelType::FT || model_ == modelType::RSC)
+    {
+        CI_ = dict.get<scalar>("CI");
+    }
+    if (model_ == modelType::RSC || model_ == modelType::ARD_RSC)
+    {
+        kappa_ = dict.get<scalar>("kappa");
+    }
+    if (model_ == modelType::ARD_RSC)
+    {
+        b_ = dict.get<FixedList<scalar, 5>>("b");
+    }
+
+    validate();
+}
+
+
+// * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * * //
+
+void Foam::fiberOrientationModel::validate() const
+{
+    if (!(std::isfinite(xi_) && xi_ >= -1 && xi_ <= 1))
+    {
+        FatalErrorInFunction
+            << "Shape factor xi must be in [-1, 1], got " << xi_
+            << exit(FatalError);
+    }
+    if
+    (
+        (model_ == modelType::FT || model_ == modelType::RSC)
+     && !(std::isfinite(CI_) && CI_ >= 0)
+    )
+    {
+        FatalErrorInFunction
+            << "Interaction coefficient CI must be finite and >= 0, got "
+            << CI_ << exit(FatalError);
+    }
+    if
+    (
+        (model_ == modelType::RSC || model_ == modelType::ARD_RSC)
+     && !(kappa_ > 0 && kappa_ <= 1)
+    )
+    {
+        FatalErrorInFunction
+            << "Strain reduction factor kappa must be in (0, 1], got "
+            << kappa_ << exit(FatalError);
+    }
+    if (model_ == modelType::ARD_RSC)
+    {
+        forAll(b_, i)
+        {
+            if (!std::isfinite(b_[i]))
+            {
+                FatalErrorInFunction
+                    << "ARD coefficient b" << i + 1 << " must be finite, got "
+                    << b_[i] << exit(FatalError);
+            }
+        }
+    }
+}
+
+
+Foam::symmTensor Foam::fiberOrientationModel::ardDiffusion
+(
+    const symmTensor& A,
+    const fiberTensor4& A4,
+    const fiberEigen& eig,
+    const symmTensor& D,
+    const scalar gd
+) const
+{
+    static const FixedList<scalar, 3> ones(1.0);
+
+    // Rotary diffusion tensor, eq. 16
+    const symmTensor C =
+        add
+        (
+            add
+            (
+                add
+                (
+                    add(scale(unitTensor, b_[0]), scale(A, b_[1])),
+                    scale(dotSym(A, A), b_[2])
+                ),
+                scale(D, b_[3]/gd)
+            ),
+            scale(dotSym(D, D), b_[4]/(gd*gd))
+        );
+
+    const double k1 = 1.0 - kappa_;
+
+    // 2[C - (1-kappa) M4:C]
+    const symmTensor t1 =
+        scale(sub(C, scale(spectralContraction(eig, ones, C), k1)), 2.0);
+
+    // -2 kappa tr(C) A
+    const symmTensor t2 = scale(A, -2.0*kappa_*trace(C));
+
+    // -5 (C.A + A.C)
+    double c[3][3];
+    full(C, c);
+    const symmTensor t3 = scale(productPlusTranspose(c, A), -5.0);
+
+    // 10 [A4 + (1-kappa)(L4 - M4:A4)]:C
+    const symmTensor A4C = A4.ddot(C);
+    const symmTensor t4 = scale(rscTerm(eig, A4C, C, kappa_), 10.0);
+
+    return scale(add(add(add(t1, t2), t3), t4), gd);
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::symmTensor Foam::fiberOrientationModel::rate
+(
+    const symmTensor& A,
+    const tensor& L,
+    symmTensor& A4D
+) const
+{
+    // Kinematics: D = (L + L^T)/2, W = (L - L^T)/2, gd = sqrt(2 D:D)
+    const symmTensor D = symmPart(L);
+    double W[3][3];
+    for (int i = 0; i < 3; ++i)
+    {
+        for (int j = 0; j < 3; ++j)
+        {
+            W[i][j] = 0.5*(L[3*i + j] - L[3*j + i]);
+        }
+    }
+    const double gd = std::sqrt(2.0*ddot(D, D));
+
+    const fiberTensor4 A4 = IBOF5::A4homogeneous(A);
+    A4D = A4.ddot(D);
+
+    switch (model_)
+    {
+        case modelType::Jeffery:
+        {
+            return jefferyWith(A, W, D, xi_, A4D);
+        }
+
+        case modelType::FT:
+        {
+            const symmTensor jeff = jefferyWith(A, W, D, xi_, A4D);
+            if (gd < noFlowShearRate)
+            {
+                return jeff;
+            }
+            const symmTensor diffusion =
+                scale(sub(unitTensor, scale(A, 3.0)), 2.0*CI_*gd);
+            return add(jeff, diffusion);
+        }
+
+        case modelType::RSC:
+        {
+            const fiberEigen eig(A);
+            const symmTensor Q = rscTerm(eig, A4D, D, kappa_);
+            const symmTensor jeff = jefferyWith(A, W, D, xi_, Q);
+            if (gd < noFlowShearRate)
+            {
+                return jeff;
+            }
+            const symmTensor diffusion =
+                scale(sub(unitTensor, scale(A, 3.0)), 2.0*kappa_*CI_*gd);
+            return add(jeff, diffusion);
+        }
+
+        case modelType::ARD_RSC:
+        {
+            const fiberEigen eig(A);
+            const symmTensor Q = rscTerm(eig, A4D, D, kappa_);
+            const symmTensor jeff = jefferyWith(A, W, D, xi_, Q);
+            if (gd < noFlowShearRate)
+            {
+                return jeff;
+            }
+            return add(jeff, ardDiffusion(A, A4, eig, D, gd));
+        }
+    }
+
+    return symmTensor::zero;
+}
+
+
+Foam::symmTensor Foam::fiberOrientationModel::rate
+(
+    const symmTensor& A,
+    const tensor& L
+) const
+{
+    symmTensor A4D;
+    return rate(A, L, A4D);
+}
+
+
+void Foam::fiberOrientationModel::writeSummary(Ostream& os) const
+{
+    os  << "model " << modelTypeName(model_) << ", xi " << xi_;
+    if (model_ == modelType::FT || model_ == modelType::RSC)
+    {
+        os  << ", CI " << CI_;
+    }
+    if (model_ == modelType::RSC || model_ == modelType::ARD_RSC)
+    {
+        os  << ", kappa " << kappa_;
+    }
+    if (model_ == modelType::ARD_RSC)
+    {
+        os  << ", b " << b_;
+    }
+    os  << ", closure IBOF5";
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,312 @@
+/*---------------------------------------------------------------------------*\
+  foamfit: fiber orientation for OpenFOAM v1912
+-------------------------------------------------------------------------------
+License
+    MIT (see the foamfit repository). Built against OpenFOAM (GPL v3).
+
+\*---------------------------------------------------------------------------*/
+
+#include "fiberOrientation.H"
+#include "fiberEigen.H"
+#include "surfaceFields.H"
+#include "fvmDdt.H"
+#include "fvmDiv.H"
+#include "fvmSup.H"
+#include "fvcDdt.H"
+#include "fvcDiv.H"
+#include "fvcGrad.H"
+#include "addToRunTimeSelectionTable.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace functionObjects
+{
+    defineTypeNameAndDebug(fiberOrientation, 0);
+
+    addToRunTimeSelectionTable
+    (
+        functionObject,
+        fiberOrientation,
+        dictionary
+    );
+}
+}
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+Foam::volSymmTensorField&
+Foam::functionObjects::fiberOrientation::orientationField()
+{
+    if (!foundObject<volSymmTensorField>(fieldName_))
+    {
+        volSymmTensorField* fldPtr = new volSymmTensorField
+        (
+            IOobject
+            (
+                fieldName_,
+                time_.timeName(),
+                mesh_,
+                IOobject::MUST_READ,
+                IOobject::NO_WRITE,
+                true
+            ),
+            mesh_
+        );
+        fldPtr->store();
+
+        if (fldPtr->dimensions() != dimless)
+        {
+            FatalErrorInFunction
+                << "Orientation field " << fieldName_ << " must be"
+                << " dimensionless, got " << fldPtr->dimensions()
+                << exit(FatalError);
+        }
+    }
+
+    volSymmTensorField& A = lookupObjectRef<volSymmTensorField>(fieldName_);
+
+    // Written by write() (after the update), never by the solver's
+    // runTime.write() (which in v1912 runs before the function objects)
+    A.writeOpt() = IOobject::NO_WRITE;
+
+    return A;
+}
+
+
+Foam::label Foam::functionObjects::fiberOrientation::project
+(
+    volSymmTensorField& A
+) const
+{
+    label nProjected = 0;
+    symmTensorField& Ai = A.primitiveFieldRef();
+
+    // As foamfit's integrators (--project): states with a negative
+    // eigenvalue or |tr A - 1| > 1e-12 are replaced by
+    // sum_n max(l_n, 0)/s e_n e_n, s = sum_n max(l_n, 0)
+    forAll(Ai, celli)
+    {
+        const symmTensor& a = Ai[celli];
+        const fiberEigen eig(a);
+        const scalar drift = mag(a.xx() + a.yy() + a.zz() - 1);
+        if (eig.minValue() < 0 || drift > 1e-12)
+        {
+            scalar s = 0;
+            for (int n = 0; n < 3; ++n)
+            {
+                s += max(eig.values[n], scalar(0));
+            }
+            if (s > 0)
+            {
+                Ai[celli] = eig.clippedReconstruction(s);
+            }
+            else
+            {
+                // No positive eigenvalue left (foamfit's integrators stop
+                // here): fall back to the isotropic state
+                Ai[celli] = symmTensor(1, 0, 0, 1, 0, 1)/3.0;
+            }
+            ++nProjected;
+        }
+    }
+
+    A.correctBoundaryConditions();
+
+    return returnReduce(nProjected, sumOp<label>());
+}
+
+
+void Foam::functionObjects::fiberOrientation::statistics
+(
+    const volSymmTensorField& A,
+    scalar& minEig,
+    scalar& maxTrErr
+) const
+{
+    minEig = GREAT;
+    maxTrErr = 0;
+    for (const symmTensor& a : A.primitiveField())
+    {
+        minEig = min(minEig, fiberEigen(a).minValue());
+        maxTrErr = max(maxTrErr, mag(tr(a) - 1));
+    }
+    reduce(minEig, minOp<scalar>());
+    reduce(maxTrErr, maxOp<scalar>());
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::functionObjects::fiberOrientation::fiberOrientation
+(
+    const word& name,
+    const Time& runTime,
+    const dictionary& dict
+)
+:
+    fvMeshFunctionObject(name, runTime, dict),
+    fieldName_(dict.lookupOrDefault<word>("field", "A")),
+    UName_("U"),
+    phiName_("phi"),
+    rhoName_("rho"),
+    schemesField_(fieldName_),
+    model_(),
+    projection_(false),
+    lastTimeIndex_(-1)
+{
+    read(dict);
+
+    // Create and register the field now, so that fvOptions and boundary
+    // conditions can look it up before the first execute()
+    orientationField();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+bool Foam::functionObjects::fiberOrientation::read(const dictionary& dict)
+{
+    fvMeshFunctionObject::read(dict);
+
+    dict.readIfPresent("U", UName_);
+    dict.readIfPresent("phi", phiName_);
+    dict.readIfPresent("rho", rhoName_);
+    schemesField_ = dict.lookupOrDefault<word>("schemesField", fieldName_);
+    projection_ = dict.lookupOrDefault<Switch>("projection", false);
+
+    model_.reset(new fiberOrientationModel(dict));
+
+    Info<< type() << ' ' << name() << ": field " << fieldName_ << ", ";
+    model_->writeSummary(Info);
+    Info<< ", projection " << Switch(projection_) << endl;
+
+    return true;
+}
+
+
+bool Foam::functionObjects::fiberOrientation::execute()
+{
+    volSymmTensorField& A = orientationField();
+
+    if (time_.timeIndex() == lastTimeIndex_)
+    {
+        return true;
+    }
+    lastTimeIndex_ = time_.timeIndex();
+
+    const volVectorField& U = lookupObject<volVectorField>(UName_);
+    const surfaceScalarField& phi = lookupObject<surfaceScalarField>(phiName_);
+
+    // Model rate at the old A and the current velocity gradient.
+    // fvc::grad(U) is du_j/dx_i; the model takes L_ij = du_i/dx_j.
+    tmp<volTensorField> tgradU = fvc::grad(U);
+    const volTensorField& gradU = tgradU();
+
+    volSymmTensorField::Internal R
+    (
+        IOobject
+        (
+            fieldName_ + "Rate",
+            time_.timeName(),
+            mesh_,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE,
+            false
+        ),
+        mesh_,
+        dimensionedSymmTensor(dimless/dimTime, Zero)
+    );
+    {
+        const symmTensorField& Ai = A.primitiveField();
+        const tensorField& gradUi = gradU.primitiveField();
+        symmTensorField& Ri = R.field();
+        forAll(Ri, celli)
+        {
+            Ri[celli] = model_->rate(Ai[celli], gradUi[celli].T());
+        }
+    }
+
+    const word divScheme("div(" + phiName_ + ',' + schemesField_ + ')');
+
+    scalar relaxCoeff = 0;
+    if (mesh_.relaxEquation(schemesField_))
+    {
+        relaxCoeff = mesh_.equationRelaxationFactor(schemesField_);
+    }
+
+    if (phi.dimensions() == dimVolume/dimTime)
+    {
+        fvSymmTensorMatrix AEqn
+        (
+            fvm::ddt(A)
+          + fvm::div(phi, A, divScheme)
+          - fvm::Sp(fvc::div(phi), A)
+         ==
+            R
+        );
+        AEqn.relax(relaxCoeff);
+        AEqn.solve(mesh_.solverDict(schemesField_));
+    }
+    else if (phi.dimensions() == dimMass/dimTime)
+    {
+        const volScalarField& rho = lookupObject<volScalarField>(rhoName_);
+
+        fvSymmTensorMatrix AEqn
+        (
+            fvm::ddt(rho, A)
+          + fvm::div(phi, A, divScheme)
+          - fvm::Sp(fvc::ddt(rho) + fvc::div(phi), A)
+         ==
+            rho()*R
+        );
+        AEqn.relax(relaxCoeff);
+        AEqn.solve(mesh_.solverDict(schemesField_));
+    }
+    else
+    {
+        FatalErrorInFunction
+            << "Incompatible dimensions for phi: " << phi.dimensions() << nl
+            << "Dimensions should be " << dimMass/dimTime << " or "
+            << dimVolume/dimTime << exit(FatalError);
+    }
+
+    // Statistics of the new A, before any projection
+    scalar minEig, maxTrErr;
+    statistics(A, minEig, maxTrErr);
+
+    Log << type() << ' ' << name() << " execute: " << A.name()
+        << ": min eigenvalue = " << minEig
+        << ", max |tr(" << A.name() << ") - 1| = " << maxTrErr;
+
+    if (projection_)
+    {
+        const label nProjected = project(A);
+        Log << ", projected cells = " << nProjected;
+    }
+
+    Log << endl;
+
+    return true;
+}
+
+
+bool Foam::functionObjects::fiberOrientation::write()
+{
+    if (time_.writeTime())
+    {
+        volSymmTensorField& A = orientationField();
+
+        Log << type() << ' ' << name() << " write: " << A.name()
+            << " at time " << time_.timeName() << endl;
+
+        A.write();
+    }
+
+    return true;
+}
+
+
+// ************************************************************************* //

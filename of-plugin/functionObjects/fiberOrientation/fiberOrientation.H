@@ -1,0 +1,243 @@
+/*---------------------------------------------------------------------------*\
+  foamfit: fiber orientation for OpenFOAM v1912
+-------------------------------------------------------------------------------
+License
+    MIT (see the foamfit repository). Built against OpenFOAM (GPL v3).
+
+Class
+    Foam::functionObjects::fiberOrientation
+
+Group
+    grpSolversFunctionObjects
+
+Description
+    Transports the second-order fiber orientation tensor A (a
+    volSymmTensorField) with the flow and evolves it with a fiber orientation
+    model (Folgar-Tucker, RSC or ARD-RSC with the IBOF5 closure, see
+    Foam::fiberOrientationModel):
+
+    \verbatim
+        dA/dt + u.grad(A) = DA/Dt|model (A, L),    L_ij = du_i/dx_j
+    \endverbatim
+
+    Discretisation, once per time step after the flow solution:
+    \verbatim
+        fvm::ddt(A) + fvm::div(phi, A) - fvm::Sp(fvc::div(phi), A) == R(A_old)
+    \endverbatim
+    (for a mass flux phi: fvm::ddt(rho, A), and the Sp term holds
+    fvc::ddt(rho) + fvc::div(phi); the right hand side is rho R). The model
+    rate R is an explicit source evaluated cell by cell at the old A and the
+    current velocity gradient, L = T(fvc::grad(U)). The Sp term turns the
+    conservative div(phi, A) into the advective u.grad(A), so a uniform A stays
+    uniform whatever the continuity error; with the Euler ddt scheme and a
+    uniform A the update is then explicit Euler, A_new = A_old + dt R (to the
+    linear solver tolerance), as foamfit's "--scheme euler". Do not use a
+    "bounded" div scheme for A (it would subtract the Sp term a second time).
+
+    Boundary values come from A's boundary conditions (0/A). Cells with zero
+    shear rate get a zero diffusion term (no NaN).
+
+    Optional projection (as foamfit's integrators with --project): cells whose
+    smallest eigenvalue is negative, or with |tr A - 1| > 1e-12, are replaced
+    by their eigen-decomposition with negative eigenvalues clipped to zero,
+    renormalised to unit trace (the isotropic state if no positive eigenvalue
+    is left).
+
+    Log, each step: the smallest eigenvalue of A and max |tr A - 1| over all
+    cells (before projection), and the number of projected cells.
+
+    Writing: in v1912 function objects run after the solver has written the
+    time step, so a field with AUTO_WRITE would be written one step stale.
+    A is therefore registered with NO_WRITE and written by write() whenever
+    time().writeTime(), after it has been updated. A is registered on the
+    mesh under its name, so other code (the anisotropicViscosity fvOption)
+    can look it up; an A registered before this function object starts is
+    reused.
+
+Usage
+    Example of function object specification (controlDict):
+    \verbatim
+    functions
+    {
+        fiberOrientation1
+        {
+            type            fiberOrientation;
+            libs            ("libfoamfitFiber.so");
+
+            field           A;
+            U               U;
+            phi             phi;
+
+            model           ARD-RSC;
+            aspectRatio     16.63;
+            kappa           0.0333;
+            b               (1.924e-4 5.839e-3 0.04 1.168e-5 0);
+
+            projection      on;
+        }
+    }
+    \endverbatim
+
+    and for A in fvSchemes / fvSolution:
+    \verbatim
+        divSchemes { div(phi,A) Gauss upwind; }
+        solvers
+        {
+            A
+            {
+                solver          PBiCGStab;
+                preconditioner  DILU;
+                tolerance       1e-14;
+                relTol          0;
+            }
+        }
+    \endverbatim
+
+    Where the entries comprise:
+    \table
+        Property     | Description                        | Required | Default
+        type         | Type name: fiberOrientation        | yes      |
+        field        | Name of the orientation field      | no       | A
+        U            | Name of the velocity field         | no       | U
+        phi          | Name of the flux field             | no       | phi
+        rho          | Density field (mass flux phi only) | no       | rho
+        model        | FT, RSC, ARD-RSC (or Jeffery)      | yes      |
+        aspectRatio  | Effective aspect ratio (or xi)     | either   |
+        xi           | Shape factor (or aspectRatio)      | either   |
+        CI           | Interaction coefficient            | FT, RSC  |
+        kappa        | Strain reduction factor            | RSC, ARD-RSC |
+        b            | ARD coefficients (b1 .. b5)        | ARD-RSC  |
+        projection   | Clip negative eigenvalues, renormalise | no   | off
+        schemesField | Field name used for schemes/solver | no       | field
+    \endtable
+
+    The usual function object controls (executeControl, writeControl, ...)
+    apply; with the default writeControl (every time step) A is written at
+    every time the solver writes.
+
+See also
+    Foam::fiberOrientationModel
+    Foam::fv::anisotropicViscosity
+    Foam::functionObjects::scalarTransport
+
+SourceFiles
+    fiberOrientation.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef functionObjects_fiberOrientation_H
+#define functionObjects_fiberOrientation_H
+
+#include "fvMeshFunctionObject.H"
+#include "volFields.H"
+#include "fiberOrientationModel.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace functionObjects
+{
+
+/*---------------------------------------------------------------------------*\
+                      Class fiberOrientation Declaration
+\*---------------------------------------------------------------------------*/
+
+class fiberOrientation
+:
+    public fvMeshFunctionObject
+{
+    // Private data
+
+        //- Name of the orientation field
+        word fieldName_;
+
+        //- Name of the velocity field
+        word UName_;
+
+        //- Name of the flux field
+        word phiName_;
+
+        //- Name of the density field (mass flux only)
+        word rhoName_;
+
+        //- Name of the field whose schemes and solver settings are used
+        word schemesField_;
+
+        //- The orientation model
+        autoPtr<fiberOrientationModel> model_;
+
+        //- Project onto physical states after each step
+        bool projection_;
+
+        //- Time index of the last update (guards against double execution)
+        label lastTimeIndex_;
+
+
+    // Private Member Functions
+
+        //- Return the registered orientation field, reading it on first use
+        volSymmTensorField& orientationField();
+
+        //- Clip negative eigenvalues and renormalise; returns cells changed
+        label project(volSymmTensorField& A) const;
+
+        //- Smallest eigenvalue and max |tr A - 1| over all cells
+        void statistics
+        (
+            const volSymmTensorField& A,
+            scalar& minEig,
+            scalar& maxTrErr
+        ) const;
+
+        //- No copy construct
+        fiberOrientation(const fiberOrientation&) = delete;
+
+        //- No copy assignment
+        void operator=(const fiberOrientation&) = delete;
+
+
+public:
+
+    //- Runtime type information
+    TypeName("fiberOrientation");
+
+
+    // Constructors
+
+        //- Construct from Time and dictionary
+        fiberOrientation
+        (
+            const word& name,
+            const Time& runTime,
+            const dictionary& dict
+        );
+
+
+    //- Destructor
+    virtual ~fiberOrientation() = default;
+
+
+    // Member Functions
+
+        //- Read the settings
+        virtual bool read(const dictionary& dict);
+
+        //- Advance A by one time step
+        virtual bool execute();
+
+        //- Write A if this is a write time
+        virtual bool write();
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace functionObjects
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //

@@ -1,0 +1,346 @@
+/*---------------------------------------------------------------------------*\
+  foamfit: fiber orientation for OpenFOAM v1912
+-------------------------------------------------------------------------------
+License
+    MIT (see the foamfit repository). Built against OpenFOAM (GPL v3).
+
+\*---------------------------------------------------------------------------*/
+
+#include "anisotropicViscosity.H"
+#include "IBOF5.H"
+#include "fvMatrices.H"
+#include "fvcDiv.H"
+#include "fvcGrad.H"
+#include "IOdictionary.H"
+#include "mathematicalConstants.H"
+#include "addToRunTimeSelectionTable.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace fv
+{
+    defineTypeNameAndDebug(anisotropicViscosity, 0);
+
+    addToRunTimeSelectionTable
+    (
+        option,
+        anisotropicViscosity,
+        dictionary
+    );
+}
+}
+
+const Foam::scalar Foam::fv::anisotropicViscosity::phiMax =
+    Foam::constant::mathematical::pi/Foam::sqrt(12.0);
+
+
+// * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * * //
+
+void Foam::fv::anisotropicViscosity::readCoeffs()
+{
+    fieldNames_ = coeffs_.lookupOrDefault<wordList>("fields", wordList(1, "U"));
+    applied_.setSize(fieldNames_.size(), false);
+
+    AName_ = coeffs_.lookupOrDefault<word>("A", "A");
+    tauName_ = coeffs_.lookupOrDefault<word>("tauName", "tauFiber");
+    phaseName_ = coeffs_.lookupOrDefault<word>("phase", "none");
+
+    volumeFraction_ = coeffs_.get<scalar>("volumeFraction");
+    aspectRatio_ = coeffs_.get<scalar>("aspectRatio");
+
+    if (!(volumeFraction_ >= 0 && volumeFraction_ < phiMax))
+    {
+        FatalIOErrorInFunction(coeffs_)
+            << "volumeFraction must be in [0, pi/sqrt(12) = " << phiMax
+            << "), got " << volumeFraction_ << exit(FatalIOError);
+    }
+    if (!(aspectRatio_ >= 1 && aspectRatio_ < GREAT))
+    {
+        FatalIOErrorInFunction(coeffs_)
+            << "aspectRatio must be finite and >= 1, got " << aspectRatio_
+            << exit(FatalIOError);
+    }
+
+    const bool hasNu = coeffs_.found("nu");
+    const bool hasMu = coeffs_.found("mu");
+    if (hasNu == hasMu)
+    {
+        FatalIOErrorInFunction(coeffs_)
+            << "Give the matrix viscosity either as 'nu' (kinematic, m2/s)"
+            << " or as 'mu' (dynamic, Pa s) with 'rho' (kg/m3)"
+            << exit(FatalIOError);
+    }
+    if (hasNu)
+    {
+        nuM_ = coeffs_.get<scalar>("nu");
+    }
+    else
+    {
+        const scalar rho = coeffs_.get<scalar>("rho");
+        if (!(rho > 0))
+        {
+            FatalIOErrorInFunction(coeffs_)
+                << "rho must be > 0, got " << rho << exit(FatalIOError);
+        }
+        nuM_ = coeffs_.get<scalar>("mu")/rho;
+    }
+    if (!(nuM_ > 0 && nuM_ < GREAT))
+    {
+        FatalIOErrorInFunction(coeffs_)
+            << "The matrix viscosity must be > 0, got nu = " << nuM_
+            << exit(FatalIOError);
+    }
+
+    nuImplicitSet_ = coeffs_.readIfPresent("nuImplicit", nuImplicit_);
+    if (nuImplicitSet_ && !(nuImplicit_ >= 0))
+    {
+        FatalIOErrorInFunction(coeffs_)
+            << "nuImplicit must be >= 0, got " << nuImplicit_
+            << exit(FatalIOError);
+    }
+
+    // Eq. 11 (kinematic: all three scale with the matrix viscosity)
+    const scalar f = volumeFraction_/phiMax;
+    const scalar sf = Foam::sqrt(f);
+    eta11_ = nuM_*volumeFraction_/2*(sf/(1 - sf))*sqr(aspectRatio_);
+    eta12_ = nuM_/2*(2 - sf)/(1 - sf);
+    eta23_ = nuM_/sqr(1 - f);
+
+    Info<< indent << "anisotropicViscosity " << name_ << ": field " << AName_
+        << ", phi " << volumeFraction_ << ", r " << aspectRatio_
+        << ", nu " << nuM_ << ": eta11 " << eta11_ << ", eta12 " << eta12_
+        << ", eta23 " << eta23_ << " (kinematic)" << endl;
+}
+
+
+void Foam::fv::anisotropicViscosity::resolveNuImplicit()
+{
+    if (nuImplicitSet_)
+    {
+        return;
+    }
+
+    const IOdictionary* transportPtr =
+        mesh_.findObject<IOdictionary>("transportProperties");
+
+    if (!transportPtr || !transportPtr->found("nu"))
+    {
+        FatalErrorInFunction
+            << "anisotropicViscosity " << name_ << ": cannot find the"
+            << " solver's implicit viscosity (no 'nu' in a registered"
+            << " transportProperties). Give 'nuImplicit' (kinematic, m2/s)"
+            << " in " << modelType_ << "Coeffs" << exit(FatalError);
+    }
+
+    nuImplicit_ =
+        dimensionedScalar("nu", dimViscosity, *transportPtr).value();
+    nuImplicitSet_ = true;
+
+    Info<< "anisotropicViscosity " << name_
+        << ": implicit (solver) viscosity nu = " << nuImplicit_
+        << " from transportProperties" << endl;
+}
+
+
+const Foam::volSymmTensorField&
+Foam::fv::anisotropicViscosity::orientationField() const
+{
+    if (!mesh_.foundObject<volSymmTensorField>(AName_))
+    {
+        Info<< "anisotropicViscosity " << name_ << ": reading " << AName_
+            << " (not registered by a fiberOrientation function object;"
+            << " without one it stays constant)" << endl;
+
+        volSymmTensorField* APtr = new volSymmTensorField
+        (
+            IOobject
+            (
+                AName_,
+                mesh_.time().timeName(),
+                mesh_,
+                IOobject::MUST_READ,
+                IOobject::NO_WRITE,
+                true
+            ),
+            mesh_
+        );
+        APtr->store();
+    }
+
+    return mesh_.lookupObject<volSymmTensorField>(AName_);
+}
+
+
+Foam::symmTensor Foam::fv::anisotropicViscosity::extraStress
+(
+    const symmTensor& A,
+    const tensor& gradU
+) const
+{
+    // D is the same for L and L^T = grad(U)
+    const symmTensor D = symm(gradU);
+    const scalar trD = tr(D);
+    const symmTensor A4D = IBOF5::contract(A, D);
+
+    const scalar c1 = eta11_ - 4*eta12_ + eta23_;
+    const scalar c2 = eta23_ - eta11_/3;
+    const scalar c3 = eta12_ - eta23_;
+    const scalar c4 = eta11_/9 - eta23_;
+
+    const symmTensor tau =
+        c1*A4D
+      + c2*(trD*A + (A && D)*symmTensor::I)
+      + 2*c3*twoSymm(A & D)
+      + c4*trD*symmTensor::I
+      + 2*eta23_*D;
+
+    return tau - 2*nuImplicit_*dev(D);
+}
+
+
+Foam::tmp<Foam::volSymmTensorField>
+Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
+{
+    resolveNuImplicit();
+
+    const volSymmTensorField& A = orientationField();
+
+    tmp<volTensorField> tgradU = fvc::grad(U);
+    const volTensorField& gradU = tgradU();
+
+    tmp<volSymmTensorField> ttau
+    (
+        new volSymmTensorField
+        (
+            IOobject
+            (
+                tauName_,
+                mesh_.time().timeName(),
+                mesh_,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            mesh_,
+            dimensionedSymmTensor(sqr(dimVelocity), Zero)
+        )
+    );
+    volSymmTensorField& tau = ttau.ref();
+
+    {
+        symmTensorField& taui = tau.primitiveFieldRef();
+        const symmTensorField& Ai = A.primitiveField();
+        const tensorField& gradUi = gradU.primitiveField();
+        forAll(taui, celli)
+        {
+            taui[celli] = extraStress(Ai[celli], gradUi[celli]);
+        }
+    }
+
+    volSymmTensorField::Boundary& taubf = tau.boundaryFieldRef();
+    forAll(taubf, patchi)
+    {
+        fvPatchSymmTensorField& taup = taubf[patchi];
+        const fvPatchSymmTensorField& Ap = A.boundaryField()[patchi];
+        const fvPatchTensorField& gradUp = gradU.boundaryField()[patchi];
+        forAll(taup, facei)
+        {
+            taup[facei] = extraStress(Ap[facei], gradUp[facei]);
+        }
+    }
+
+    if (phaseName_ != "none")
+    {
+        const volScalarField& alpha =
+            mesh_.lookupObject<volScalarField>(phaseName_);
+
+        symmTensorField& taui = tau.primitiveFieldRef();
+        forAll(taui, celli)
+        {
+            taui[celli] *= min(max(alpha[celli], scalar(0)), scalar(1));
+        }
+        forAll(taubf, patchi)
+        {
+            const fvPatchScalarField& alphap = alpha.boundaryField()[patchi];
+            fvPatchSymmTensorField& taup = taubf[patchi];
+            forAll(taup, facei)
+            {
+                taup[facei] *= min(max(alphap[facei], scalar(0)), scalar(1));
+            }
+        }
+    }
+
+    // Coupled patches take the neighbour values
+    tau.correctBoundaryConditions();
+
+    return ttau;
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::fv::anisotropicViscosity::anisotropicViscosity
+(
+    const word& name,
+    const word& modelType,
+    const dictionary& dict,
+    const fvMesh& mesh
+)
+:
+    option(name, modelType, dict, mesh),
+    AName_("A"),
+    tauName_("tauFiber"),
+    phaseName_("none"),
+    volumeFraction_(0),
+    aspectRatio_(1),
+    nuM_(0),
+    nuImplicit_(0),
+    nuImplicitSet_(false),
+    eta11_(0),
+    eta12_(0),
+    eta23_(0)
+{
+    readCoeffs();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::fv::anisotropicViscosity::addSup
+(
+    fvMatrix<vector>& eqn,
+    const label fieldi
+)
+{
+    eqn += fvc::div(tauFiber(eqn.psi()));
+}
+
+
+void Foam::fv::anisotropicViscosity::addSup
+(
+    const volScalarField& rho,
+    fvMatrix<vector>& eqn,
+    const label fieldi
+)
+{
+    tmp<volSymmTensorField> ttau = tauFiber(eqn.psi());
+    ttau.ref() *= rho;
+    eqn += fvc::div(ttau);
+}
+
+
+bool Foam::fv::anisotropicViscosity::read(const dictionary& dict)
+{
+    if (option::read(dict))
+    {
+        readCoeffs();
+        return true;
+    }
+
+    return false;
+}
+
+
+// ************************************************************************* //

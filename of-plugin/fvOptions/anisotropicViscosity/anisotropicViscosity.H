@@ -1,0 +1,267 @@
+/*---------------------------------------------------------------------------*\
+  foamfit: fiber orientation for OpenFOAM v1912
+-------------------------------------------------------------------------------
+License
+    MIT (see the foamfit repository). Built against OpenFOAM (GPL v3).
+
+Class
+    Foam::fv::anisotropicViscosity
+
+Group
+    grpFvOptionsSources
+
+Description
+    Anisotropic viscous stress of a short-fiber suspension (Pipes et al. 1991,
+    orientation-averaged; paper eqs. 9-11) added to the momentum equation:
+
+    \verbatim
+        tau_ij = eta_ijkl D_kl                                          (9)
+
+        eta_ijkl = (eta11 - 4 eta12 + eta23) A_ijkl
+                 + (eta23 - eta11/3)(A_ij d_kl + A_kl d_ij)
+                 + (eta12 - eta23)(A_ik d_jl + A_il d_jk + A_jl d_ik + A_jk d_il)
+                 + (eta11/9 - eta23) d_ij d_kl
+                 + eta23 (d_ik d_jl + d_il d_jk)                        (10)
+
+        eta11 = etaM phi/2 sqrt(phi/phiMax)/(1 - sqrt(phi/phiMax)) r^2
+        eta12 = etaM/2 (2 - sqrt(phi/phiMax))/(1 - sqrt(phi/phiMax))
+        eta23 = etaM/(1 - phi/phiMax)^2,    phiMax = pi/sqrt(12)        (11)
+    \endverbatim
+
+    i.e. tau = c1 A4:D + c2 (tr(D) A + (A:D) I) + 2 c3 (A.D + D.A)
+             + c4 tr(D) I + 2 eta23 D, with A4 from the IBOF5 closure of the
+    orientation tensor A (a registered volSymmTensorField, normally the one
+    transported by the fiberOrientation function object).
+
+    Implicit and explicit parts:
+    - the solver's own laminar viscosity (transportProperties nu, or
+      nuImplicit here) stays implicit in the momentum matrix, as
+      -div(2 nuImplicit dev(D));
+    - this option adds, explicitly, fvc::div(tauFiber) with
+      tauFiber = tau(A, D) - 2 nuImplicit dev(D), evaluated with the current
+      velocity gradient (the previous iterate) and the current A, so that
+      the sum is eq. 9. All fiber anisotropy is therefore explicit; choosing
+      the solver's nu close to eta23 (the isotropic part of the fiber
+      viscosity) keeps the explicit remainder small.
+
+    Units: all viscosities here are kinematic (dynamic / density): the matrix
+    viscosity is given as nu, or as mu together with a constant rho. In
+    addSup(eqn) (incompressible solvers, pimpleFoam, simpleFoam) the source is
+    fvc::div(tauFiber); in addSup(rho, eqn) (interFoam, compressibleInterFoam,
+    rhoPimpleFoam, ...) it is fvc::div(rho tauFiber) with the solver's density
+    field, consistent with those solvers' rho*nu. Optionally the fiber stress
+    acts only in one phase: tauFiber is multiplied by the (clipped to [0,1])
+    phase fraction field named by 'phase'.
+
+    If the orientation field is not registered when first needed, it is read
+    from the time directory (MUST_READ, NO_WRITE) and registered; without the
+    fiberOrientation function object it then stays constant.
+
+    The divergence uses the scheme div(<tauName>) (default div(tauFiber)),
+    which must be given in fvSchemes.
+
+Usage
+    Example (constant/fvOptions or system/fvOptions):
+    \verbatim
+    fiberViscosity
+    {
+        type            anisotropicViscosity;
+        active          yes;
+
+        anisotropicViscosityCoeffs
+        {
+            fields          (U);
+            A               A;
+            volumeFraction  0.1;
+            aspectRatio     22.16;
+            nu              0.8333;    // matrix viscosity etaM/rho [m2/s]
+            // mu  1000; rho 1200;     // alternatively, dynamic + density
+            // nuImplicit 0.8333;      // default: transportProperties nu
+            // phase alpha.melt;
+            // tauName tauFiber;
+        }
+    }
+    \endverbatim
+
+    and in fvSchemes: \c divSchemes { div(tauFiber) Gauss linear; }
+
+    \table
+        Property       | Description                            | Required | Default
+        fields         | Momentum field the source applies to   | no  | (U)
+        A              | Name of the orientation field          | no  | A
+        volumeFraction | Fiber volume fraction phi (< phiMax)   | yes |
+        aspectRatio    | Geometric fiber aspect ratio r (eq. 11)| yes |
+        nu             | Kinematic matrix viscosity [m2/s]      | nu or mu+rho |
+        mu             | Dynamic matrix viscosity [Pa s]        | nu or mu+rho |
+        rho            | Constant density for mu [kg/m3]        | with mu |
+        nuImplicit     | Kinematic viscosity the solver applies implicitly | no | transportProperties nu
+        phase          | Phase fraction field weighting tauFiber | no | none
+        tauName        | Name of the explicit stress field      | no  | tauFiber
+    \endtable
+
+See also
+    Foam::functionObjects::fiberOrientation
+    Foam::IBOF5
+
+SourceFiles
+    anisotropicViscosity.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef fv_anisotropicViscosity_H
+#define fv_anisotropicViscosity_H
+
+#include "fvOption.H"
+#include "volFields.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace fv
+{
+
+/*---------------------------------------------------------------------------*\
+                    Class anisotropicViscosity Declaration
+\*---------------------------------------------------------------------------*/
+
+class anisotropicViscosity
+:
+    public option
+{
+    // Private data
+
+        //- Name of the orientation field
+        word AName_;
+
+        //- Name of the explicit stress field (for the div scheme)
+        word tauName_;
+
+        //- Name of the phase fraction field, or "none"
+        word phaseName_;
+
+        //- Fiber volume fraction
+        scalar volumeFraction_;
+
+        //- Geometric fiber aspect ratio
+        scalar aspectRatio_;
+
+        //- Kinematic matrix viscosity
+        scalar nuM_;
+
+        //- Kinematic viscosity applied implicitly by the solver
+        scalar nuImplicit_;
+
+        //- Whether nuImplicit_ is known (given, or read on first use)
+        bool nuImplicitSet_;
+
+        //- Kinematic eta11, eta12, eta23 (eq. 11)
+        scalar eta11_, eta12_, eta23_;
+
+
+    // Private Member Functions
+
+        //- Read the coefficients and compute eta11, eta12, eta23
+        void readCoeffs();
+
+        //- Resolve nuImplicit from transportProperties if not given
+        void resolveNuImplicit();
+
+        //- The registered orientation field (read and registered if absent)
+        const volSymmTensorField& orientationField() const;
+
+        //- tau(A, D) - 2 nuImplicit dev(D) for one point (kinematic)
+        symmTensor extraStress(const symmTensor& A, const tensor& gradU) const;
+
+        //- The explicit stress field tauFiber for the velocity U
+        tmp<volSymmTensorField> tauFiber(const volVectorField& U);
+
+        //- No copy construct
+        anisotropicViscosity(const anisotropicViscosity&) = delete;
+
+        //- No copy assignment
+        void operator=(const anisotropicViscosity&) = delete;
+
+
+public:
+
+    //- Runtime type information
+    TypeName("anisotropicViscosity");
+
+
+    // Static data
+
+        //- Maximum fiber volume fraction (hexagonal packing), pi/sqrt(12)
+        static const scalar phiMax;
+
+
+    // Constructors
+
+        //- Construct from components
+        anisotropicViscosity
+        (
+            const word& name,
+            const word& modelType,
+            const dictionary& dict,
+            const fvMesh& mesh
+        );
+
+
+    //- Destructor
+    virtual ~anisotropicViscosity() = default;
+
+
+    // Member Functions
+
+        // Access
+
+            scalar eta11() const
+            {
+                return eta11_;
+            }
+
+            scalar eta12() const
+            {
+                return eta12_;
+            }
+
+            scalar eta23() const
+            {
+                return eta23_;
+            }
+
+
+        // Evaluation
+
+            // The other addSup overloads keep the base class (no-op) versions
+            using option::addSup;
+
+            //- Add the explicit fiber stress divergence (incompressible)
+            virtual void addSup(fvMatrix<vector>& eqn, const label fieldi);
+
+            //- Add the explicit fiber stress divergence (with density)
+            virtual void addSup
+            (
+                const volScalarField& rho,
+                fvMatrix<vector>& eqn,
+                const label fieldi
+            );
+
+
+        // IO
+
+            //- Read source dictionary
+            virtual bool read(const dictionary& dict);
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace fv
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //
