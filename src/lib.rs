@@ -13,6 +13,7 @@
 //! * [`openfoam`]: OpenFOAM file I/O and case building.
 
 pub mod closure;
+pub mod fit;
 pub mod fsutil;
 pub mod integrate;
 pub mod kinematics;

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod fit;
 mod solve;
 
 /// Fiber orientation models for short-fiber composites: solve, fit to microscale data,
@@ -21,11 +22,14 @@ struct Cli {
 enum Command {
     /// Integrate A(t) in a constant velocity gradient.
     Solve(solve::SolveArgs),
+    /// Fit FT, RSC or ARD-RSC parameters to microscale orientation data.
+    Fit(fit::FitArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Solve(args) => solve::run(args),
+        Command::Fit(args) => fit::run(args),
     }
 }

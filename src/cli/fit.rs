@@ -1,0 +1,614 @@
+//! `foamfit fit`: fit FT, RSC or ARD-RSC parameters to microscale orientation data.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use foamfit::closure::ClosureKind;
+use foamfit::fit::{
+    default_integrator, fit_ensemble, param_defs, Budget, FitOptions, FitResult, FitSetup,
+    ModelFit, Probe, Progress,
+};
+use foamfit::integrate::Scheme;
+use foamfit::kinematics::VelocityGradient;
+use foamfit::material::Equivalent;
+use foamfit::micro::{read_ensemble, Ensemble};
+use foamfit::model::{ModelKind, ModelSpec};
+use foamfit::params::{
+    CiParam, ClosureParams, FiberParams, FitRecord, FlowParams, InitialParams, ModelParams, Params,
+    SolverParams, FORMAT,
+};
+use foamfit::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
+use foamfit::tensor::COMPONENT_NAMES;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use toml::Value;
+
+#[derive(Args, Debug)]
+#[command(after_long_help = FIT_HELP)]
+pub struct FitArgs {
+    /// Model to fit: ft (C_I), rsc (C_I, kappa) or ard-rsc (kappa, b1..b5).
+    #[arg(long)]
+    pub model: ModelKind,
+    /// Geometric fiber aspect ratio l/d of the micro simulation (SPH data: 4.431135).
+    #[arg(long)]
+    pub aspect_ratio: f64,
+    /// Map the geometric aspect ratio to an ellipsoid's: zhang (paper eq. 17) or none.
+    #[arg(long, default_value = "zhang")]
+    pub equivalent: Equivalent,
+    /// Fiber volume fraction (only recorded in the parameters file).
+    #[arg(long)]
+    pub volume_fraction: Option<f64>,
+    /// Micro data, one CSV per realization: 10 columns without header (t and the 9
+    /// row-major components) or the header t,A11,A12,A13,A22,A23,A33.
+    #[arg(required = true, value_name = "DATA.csv")]
+    pub data: Vec<PathBuf>,
+    /// Parameters file to write (the format `foamfit solve --params` reads).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Plot of A11, A12, A22, A33: data mean with min/max band and the fitted model(s)
+    /// (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Random seed of the genetic algorithm (a fit is deterministic for a given seed).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Optimizer effort: quick, default or thorough.
+    #[arg(long, default_value = "default")]
+    pub budget: Budget,
+    /// Simple shear rate G in 1/s, meaning L21 = G. [default: 1]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "velocity_gradient")]
+    pub shear_rate: Option<f64>,
+    /// Velocity gradient L_ij = du_i/dx_j as 'L11,L12,L13;L21,L22,L23;L31,L32,L33'.
+    #[arg(long, allow_hyphen_values = true)]
+    pub velocity_gradient: Option<String>,
+    /// Closure approximation: ibof5, hybrid, quadratic, linear, orw3.
+    #[arg(long, default_value = "ibof5")]
+    pub closure: ClosureKind,
+    /// Integrator of each objective evaluation: dopri5 (adaptive), euler or rk4 (fixed dt).
+    /// [default: dopri5]
+    #[arg(long)]
+    pub scheme: Option<Scheme>,
+    /// Time step of euler and rk4 in s. [default: 0.025, the paper's]
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Relative tolerance of dopri5. [default: 1e-6]
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of dopri5. [default: 1e-8]
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Skip the per-realization fits (and so the parameter spread).
+    #[arg(long)]
+    pub no_realizations: bool,
+    /// Worker threads. [default: all cores]
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+const FIT_HELP: &str = "\
+Objective (paper Sect. 2.3): the model is solved from A0 = the first row of the averaged
+data over the data's time span; MSE6 is the squared error of A11, A12, A13, A22, A23, A33 at
+every data time, averaged over times and components, unweighted. The optimizer is a genetic
+algorithm (population evaluated in parallel) followed by Nelder-Mead. RSC is seeded with the
+fitted FT, ARD-RSC with the fitted RSC, so the larger model is never worse.
+
+Example (bundled SPH data, 10 % fibers):
+  foamfit fit --model ard-rsc --aspect-ratio 4.431135 --volume-fraction 0.1 \\
+      data/sph/meyer2020/volfrac10/*/A.csv --out ard-rsc.toml --plot ard-rsc.png";
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn stage(&self, name: &str, planned: u64) {
+        self.0.inc_length(planned);
+        self.0.set_message(name.to_string());
+    }
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+}
+
+fn make_bar() -> Bar {
+    if !std::io::stderr().is_terminal() {
+        return Bar(ProgressBar::hidden());
+    }
+    let pb = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} fit [{elapsed_precise}] {bar:30} {pos}/~{len} evaluations, {msg}",
+    ) {
+        pb.set_style(style);
+    }
+    Bar(pb)
+}
+
+fn flow_from(args: &FitArgs) -> Result<VelocityGradient> {
+    let flow = if let Some(l) = &args.velocity_gradient {
+        l.parse::<VelocityGradient>()?
+    } else {
+        let g = args.shear_rate.unwrap_or(1.0);
+        if !(g.is_finite() && g != 0.0) {
+            bail!("--shear-rate must be finite and non-zero, got {g}");
+        }
+        VelocityGradient::simple_shear(g)
+    };
+    flow.check_traceless()?;
+    if flow.shear_rate() <= 0.0 {
+        bail!("the velocity gradient has no deformation (shear rate 0): nothing to fit");
+    }
+    Ok(flow)
+}
+
+fn table(res: &FitResult, ens: &Ensemble) -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        "{:<7} {:>12} {:>27} {:>9} {:>11} {:>11}  {}\n",
+        "param",
+        "value",
+        "realizations min .. max",
+        "rel.std",
+        "MSE6 -10%",
+        "MSE6 +10%",
+        "determined"
+    ));
+    for p in &res.params {
+        let (range, rel) = match p.spread() {
+            Some((lo, hi, sd)) => (
+                format!("{lo:.4e} .. {hi:.4e}"),
+                if p.value != 0.0 {
+                    format!("{:.1}%", 100.0 * sd / p.value.abs())
+                } else {
+                    "n/a".into()
+                },
+            ),
+            None => ("-".into(), "-".into()),
+        };
+        let det = match p.sensitivity.determined() {
+            Some(true) => "yes",
+            Some(false) => "NO (MSE6 flat)",
+            None => "n/a",
+        };
+        s.push_str(&format!(
+            "{:<7} {:>12.4e} {:>27} {:>9} {:>11} {:>11}  {}\n",
+            p.name,
+            p.value,
+            range,
+            rel,
+            p.sensitivity.minus.to_string(),
+            p.sensitivity.plus.to_string(),
+            det
+        ));
+    }
+    s.push_str(&format!(
+        "MSE6 = {:.4e}   per component: {}\n",
+        res.best.mse6,
+        COMPONENT_NAMES
+            .iter()
+            .zip(res.best.per_component)
+            .map(|(n, v)| format!("{n} {v:.2e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    s.push_str(&format!(
+        "MSE6 with a reference solve (dopri5, rtol 1e-10) = {:.4e}\n",
+        res.reference_mse6
+    ));
+    for n in res.nested.iter().chain(std::iter::once(&res.best)) {
+        s.push_str(&format!(
+            "stage {:<8} MSE6 = {:.4e}  ({}); {} evaluations in {:.2} s\n",
+            n.spec.kind.name(),
+            n.mse6,
+            describe_spec(&n.spec),
+            n.evaluations,
+            n.seconds
+        ));
+    }
+    if !res.realizations.is_empty() {
+        s.push_str(&format!(
+            "per-realization fits: {:.2} s\n",
+            res.realization_seconds
+        ));
+        s.push_str("realization                                   MSE6 own fit   MSE6 with the ensemble's parameters\n");
+        for r in &res.realizations {
+            s.push_str(&format!(
+                "{:<45} {:>12.4e}   {:>12.4e}\n",
+                r.path.display(),
+                r.mse6,
+                r.mse6_ensemble_params
+            ));
+        }
+    }
+    s.push_str(&format!(
+        "{} realization(s), {} data times ({} to {} s){}; {} objective evaluations in {:.2} s\n",
+        ens.members.len(),
+        ens.times.len(),
+        ens.times.first().copied().unwrap_or(0.0),
+        ens.times.last().copied().unwrap_or(0.0),
+        if ens.interpolated {
+            ", realizations interpolated onto a common grid"
+        } else {
+            ""
+        },
+        res.evaluations,
+        res.seconds
+    ));
+    s
+}
+
+fn describe_spec(spec: &ModelSpec) -> String {
+    match spec.kind {
+        ModelKind::FolgarTucker => format!("C_I {:.4e}", spec.ci),
+        ModelKind::Rsc => format!("C_I {:.4e}, kappa {:.4}", spec.ci, spec.kappa),
+        ModelKind::ArdRsc => format!(
+            "kappa {:.4}, b {}",
+            spec.kappa,
+            spec.b
+                .iter()
+                .map(|b| format!("{b:.3e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+        ModelKind::Jeffery => String::new(),
+    }
+}
+
+fn floats(v: &[f64]) -> Value {
+    Value::Array(v.iter().map(|&x| Value::Float(x)).collect())
+}
+
+fn record(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> toml::Table {
+    let mut t = toml::Table::new();
+    let s = |x: &str| Value::String(x.to_string());
+    t.insert("foamfit_version".into(), s(env!("CARGO_PKG_VERSION")));
+    t.insert("model".into(), s(res.kind.name()));
+    t.insert(
+        "objective".into(),
+        s("MSE6: mean over the data times and the components A11, A12, A13, A22, A23, A33 of the squared error, unweighted"),
+    );
+    t.insert("mse6_components".into(), floats(&res.best.per_component));
+    t.insert(
+        "mse6_reference_solve".into(),
+        Value::Float(res.reference_mse6),
+    );
+    t.insert("seed".into(), Value::Integer(args.seed as i64));
+    t.insert("budget".into(), s(args.budget.name()));
+    t.insert("evaluations".into(), Value::Integer(res.evaluations as i64));
+    t.insert(
+        "wall_time_s".into(),
+        Value::Float((res.seconds * 1000.0).round() / 1000.0),
+    );
+    t.insert(
+        "aspect_ratio_effective".into(),
+        Value::Float(setup.aspect_ratio),
+    );
+    t.insert(
+        "t0".into(),
+        Value::Float(ens.times.first().copied().unwrap_or(0.0)),
+    );
+    let mut opt = toml::Table::new();
+    opt.insert("global".into(), s("genetic algorithm (tournament 3, SBX eta 15, polynomial mutation eta 20, elitism), rayon-parallel population"));
+    opt.insert(
+        "local".into(),
+        s("Nelder-Mead (argmin 0.10) in the unit-cube coordinates"),
+    );
+    opt.insert(
+        "population".into(),
+        Value::Integer(res.settings.population as i64),
+    );
+    opt.insert(
+        "generations".into(),
+        Value::Integer(res.settings.generations as i64),
+    );
+    opt.insert(
+        "nm_starts".into(),
+        Value::Integer(res.settings.nm_starts as i64),
+    );
+    opt.insert(
+        "nm_max_iters".into(),
+        Value::Integer(res.settings.nm_max_iters as i64),
+    );
+    opt.insert(
+        "nm_restarts".into(),
+        Value::Integer(res.settings.nm_restarts as i64),
+    );
+    opt.insert(
+        "realization_nm_iters".into(),
+        Value::Integer(res.settings.realization_nm_iters as i64),
+    );
+    let integ = &setup.integrator;
+    opt.insert("scheme".into(), s(integ.scheme.name()));
+    match integ.scheme {
+        Scheme::Dopri5 => {
+            opt.insert("rtol".into(), Value::Float(integ.rtol));
+            opt.insert("atol".into(), Value::Float(integ.atol));
+        }
+        _ => {
+            opt.insert("dt".into(), Value::Float(integ.dt));
+            opt.insert("project".into(), Value::Boolean(integ.project));
+        }
+    }
+    let mut space = toml::Table::new();
+    if let Ok(defs) = param_defs(res.kind) {
+        for d in defs {
+            space.insert(d.name.into(), s(&d.scale.describe()));
+        }
+    }
+    space.insert(
+        "constraints".into(),
+        s("C_I >= 0, 0 < kappa <= 1, ARD-RSC: C positive semi-definite at every data time"),
+    );
+    opt.insert("search_space".into(), Value::Table(space));
+    t.insert("optimizer".into(), Value::Table(opt));
+    let data = ens
+        .members
+        .iter()
+        .map(|m| {
+            let mut d = toml::Table::new();
+            d.insert("path".into(), s(&m.path.display().to_string()));
+            d.insert("sha256".into(), s(&m.sha256));
+            d.insert("rows".into(), Value::Integer(m.times.len() as i64));
+            d.insert("t_start".into(), Value::Float(m.t_start()));
+            d.insert("t_end".into(), Value::Float(m.t_end()));
+            Value::Table(d)
+        })
+        .collect();
+    t.insert("data".into(), Value::Array(data));
+    let mut params = toml::Table::new();
+    for p in &res.params {
+        let mut e = toml::Table::new();
+        e.insert("value".into(), Value::Float(p.value));
+        if !p.per_realization.is_empty() {
+            e.insert("per_realization".into(), floats(&p.per_realization));
+        }
+        for (key, probe) in [
+            ("mse6_rise_minus10", p.sensitivity.minus),
+            ("mse6_rise_plus10", p.sensitivity.plus),
+        ] {
+            let v = match probe {
+                Probe::Rise(r) => Value::Float(r),
+                other => s(&other.to_string()),
+            };
+            e.insert(key.into(), v);
+        }
+        if let Some(d) = p.sensitivity.determined() {
+            e.insert("determined".into(), Value::Boolean(d));
+        }
+        params.insert(p.name.into(), Value::Table(e));
+    }
+    t.insert("parameters".into(), Value::Table(params));
+    if !res.nested.is_empty() {
+        let mut n = toml::Table::new();
+        for f in &res.nested {
+            let mut e = toml::Table::new();
+            e.insert("mse6".into(), Value::Float(f.mse6));
+            e.insert("values".into(), floats(&foamfit::fit::spec_values(&f.spec)));
+            n.insert(f.spec.kind.name().into(), Value::Table(e));
+        }
+        t.insert("nested".into(), Value::Table(n));
+    }
+    if !res.realizations.is_empty() {
+        t.insert(
+            "realization_mse6".into(),
+            floats(&res.realizations.iter().map(|r| r.mse6).collect::<Vec<_>>()),
+        );
+    }
+    t
+}
+
+fn build_params(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> Params {
+    let spec = res.best.spec;
+    let kind = res.kind;
+    let a0 = ens
+        .mean
+        .first()
+        .map(|a| a.0)
+        .unwrap_or([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let a0 = foamfit::fit::project_orientation(&foamfit::tensor::SymTensor(a0))
+        .map(|a| a.0)
+        .unwrap_or(a0);
+    let integ = &setup.integrator;
+    let span = ens.times.last().copied().unwrap_or(0.0) - ens.times.first().copied().unwrap_or(0.0);
+    Params {
+        format: FORMAT,
+        fiber: FiberParams {
+            aspect_ratio: args.aspect_ratio,
+            equivalent: args.equivalent,
+            volume_fraction: args.volume_fraction,
+        },
+        model: ModelParams {
+            name: kind,
+            ci: kind.uses_ci().then_some(CiParam::Value(spec.ci)),
+            kappa: kind.uses_kappa().then_some(spec.kappa),
+            b: kind.uses_b().then_some(spec.b),
+        },
+        closure: ClosureParams {
+            name: setup.closure,
+        },
+        flow: Some(FlowParams {
+            velocity_gradient: setup.flow.rows(),
+        }),
+        initial: Some(InitialParams { a0 }),
+        solver: Some(SolverParams {
+            scheme: Some(integ.scheme),
+            dt: (integ.scheme != Scheme::Dopri5).then_some(integ.dt),
+            rtol: (integ.scheme == Scheme::Dopri5).then_some(integ.rtol),
+            atol: (integ.scheme == Scheme::Dopri5).then_some(integ.atol),
+            t_end: Some(span),
+            output_interval: None,
+        }),
+        fit: Some(FitRecord {
+            mse6: res.best.mse6,
+            details: record(args, res, ens, setup),
+        }),
+    }
+}
+
+fn model_color(kind: ModelKind) -> Color {
+    match kind {
+        ModelKind::FolgarTucker => Color::Green,
+        ModelKind::Rsc => Color::Red,
+        ModelKind::ArdRsc => Color::Blue,
+        ModelKind::Jeffery => Color::Orange,
+    }
+}
+
+fn plot_fit(path: &Path, res: &FitResult, ens: &Ensemble) -> Result<()> {
+    // A11, A12, A22, A33 (storage indices 0, 1, 3, 5), as in the paper's Figs. 7 and 8.
+    let comps = [(0usize, "A11"), (1, "A12"), (3, "A22"), (5, "A33")];
+    let t = &ens.times;
+    let mut fits: Vec<&ModelFit> = res.nested.iter().collect();
+    fits.push(&res.best);
+    let panels: Vec<Panel> = comps
+        .iter()
+        .map(|&(c, name)| {
+            let mut p = Panel::new(name, "t in s", name);
+            p.bands.push(Band::new(
+                format!("data min/max ({})", ens.members.len()),
+                t.clone(),
+                ens.min.iter().map(|a| a.0[c]).collect(),
+                ens.max.iter().map(|a| a.0[c]).collect(),
+            ));
+            p.series.push(Series::new(
+                "data mean",
+                t.clone(),
+                ens.mean.iter().map(|a| a.0[c]).collect(),
+            ));
+            for f in &fits {
+                let style = if f.spec.kind == res.kind {
+                    LineStyle::Solid
+                } else {
+                    LineStyle::Dashed
+                };
+                p.series.push(
+                    Series::new(
+                        format!("{} (MSE6 {:.2e})", f.spec.kind.name(), f.mse6),
+                        t.clone(),
+                        f.trajectory.iter().map(|a| a.0[c]).collect(),
+                    )
+                    .with_color(model_color(f.spec.kind))
+                    .with_style(style),
+                );
+            }
+            p
+        })
+        .collect();
+    plot_panels(
+        path,
+        &format!(
+            "foamfit fit: {} ({})",
+            res.kind.name(),
+            describe_spec(&res.best.spec)
+        ),
+        &panels,
+        2,
+    )?;
+    Ok(())
+}
+
+pub fn run(args: FitArgs) -> Result<()> {
+    if param_defs(args.model).is_err() {
+        bail!(
+            "--model {}: nothing to fit (expected ft, rsc or ard-rsc)",
+            args.model
+        );
+    }
+    if !(args.aspect_ratio.is_finite() && args.aspect_ratio >= 1.0) {
+        bail!("--aspect-ratio must be >= 1, got {}", args.aspect_ratio);
+    }
+    if let Some(phi) = args.volume_fraction {
+        if !(phi > 0.0 && phi < foamfit::material::PHI_MAX_HEXAGONAL) {
+            bail!("--volume-fraction must be in (0, pi/sqrt(12)), got {phi}");
+        }
+    }
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global()
+            .context("--threads")?;
+    }
+    let flow = flow_from(&args)?;
+    let mut integrator = default_integrator();
+    if let Some(s) = args.scheme {
+        integrator.scheme = s;
+        // From A0 = e1 e1 (on the boundary of the physical set) a fixed explicit step leaves
+        // it at once; the paper's Matlab scheme did not check. Clip and renormalise instead.
+        integrator.project = s != Scheme::Dopri5;
+    }
+    if let Some(dt) = args.dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            bail!("--dt must be > 0, got {dt}");
+        }
+        integrator.dt = dt;
+    }
+    if let Some(r) = args.rtol {
+        integrator.rtol = r;
+    }
+    if let Some(a) = args.atol {
+        integrator.atol = a;
+    }
+    if !(integrator.rtol > 0.0 && integrator.atol > 0.0) {
+        bail!("--rtol and --atol must be > 0");
+    }
+    let ens = read_ensemble(&args.data)?;
+    let setup = FitSetup {
+        aspect_ratio: args.equivalent.apply(args.aspect_ratio),
+        closure: args.closure,
+        flow,
+        integrator,
+    };
+    let opts = FitOptions {
+        kind: args.model,
+        setup,
+        budget: args.budget,
+        seed: args.seed,
+        realizations: !args.no_realizations,
+    };
+    let scheme = match integrator.scheme {
+        Scheme::Dopri5 => format!(
+            "dopri5 (rtol {:e}, atol {:e})",
+            integrator.rtol, integrator.atol
+        ),
+        s => format!("{s} (dt {})", integrator.dt),
+    };
+    eprintln!(
+        "foamfit fit: {} on {} file(s), aspect ratio {} -> {:.5} ({}), closure {}, L = {}, {}, budget {}, seed {}",
+        args.model,
+        ens.members.len(),
+        args.aspect_ratio,
+        setup.aspect_ratio,
+        args.equivalent,
+        args.closure,
+        flow,
+        scheme,
+        args.budget,
+        args.seed
+    );
+    let bar = make_bar();
+    let res = fit_ensemble(&ens, &opts, &bar);
+    bar.0.finish_and_clear();
+    let res = res?;
+    print!("{}", table(&res, &ens));
+    let params = build_params(&args, &res, &ens, &setup);
+    let existed = args.out.exists();
+    params
+        .save(
+            &args.out,
+            &format!(
+                "written by foamfit {} fit --model {} (MSE6 {:.4e}); see [fit] for the data and settings",
+                env!("CARGO_PKG_VERSION"),
+                res.kind.name(),
+                res.best.mse6
+            ),
+        )
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    eprintln!(
+        "  {} {}",
+        if existed { "replaced" } else { "wrote" },
+        args.out.display()
+    );
+    if let Some(plot) = &args.plot {
+        plot_fit(plot, &res, &ens).with_context(|| format!("--plot {}", plot.display()))?;
+        eprintln!("  wrote {}", plot.display());
+    }
+    Ok(())
+}
