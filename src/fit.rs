@@ -906,7 +906,8 @@ impl Probe {
 impl fmt::Display for Probe {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Probe::Rise(r) => write!(f, "{:+.2}%", 100.0 * r),
+            Probe::Rise(r) if r.abs() < 10.0 => write!(f, "{:+.2}%", 100.0 * r),
+            Probe::Rise(r) => write!(f, "{:+.2e}%", 100.0 * r),
             Probe::Invalid(what) => f.write_str(what),
             Probe::Zero => f.write_str("n/a (0)"),
         }
@@ -1085,7 +1086,15 @@ pub fn fit_target(
             .last()
             .map(|f| vec![embed(&f.spec, k)])
             .unwrap_or_default();
-        let settings = budget.settings(obj.dim());
+        let mut settings = budget.settings(obj.dim());
+        if k == kind {
+            let env = |n: &str| std::env::var(n).ok().and_then(|v| v.parse::<u64>().ok());
+            if let Some(v) = env("FF_POP") { settings.population = v as usize; }
+            if let Some(v) = env("FF_GEN") { settings.generations = v as usize; }
+            if let Some(v) = env("FF_NMI") { settings.nm_max_iters = v; }
+            if let Some(v) = env("FF_NMR") { settings.nm_restarts = v as usize; }
+            if let Some(v) = env("FF_NMS") { settings.nm_starts = v as usize; }
+        }
         let best = optimize(
             &obj,
             &seeds,

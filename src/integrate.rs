@@ -15,7 +15,7 @@
 //! give output between grid points by cubic Hermite interpolation with the step's end
 //! slopes, so outputs on the grid (the usual case, e.g. OpenFOAM write times) are exact.
 //!
-//! After each accepted step the state is checked: NaN/inf, `|tr A - 1| > trace_tol`, or an
+//! After each accepted step, and at each interpolated output, the state is checked: NaN/inf, `|tr A - 1| > trace_tol`, or an
 //! eigenvalue `< -eigen_tol` stop the solve with [`SolveError::Unphysical`] naming the time
 //! and the values, unless `project` is set, in which case negative eigenvalues are clipped,
 //! the trace renormalised and the projection counted.
@@ -115,7 +115,8 @@ pub struct SolveReport {
     /// `max |A_ij - A_ji|`: identically zero because `A` is stored as its six independent
     /// components; reported so that every solver in foamfit reports the same four numbers.
     pub max_asymmetry: f64,
-    /// Number of projections back onto the physical set (only with `project`).
+    /// Number of projections back onto the physical set (only with `project`), of steps and
+    /// of interpolated outputs.
     pub projections: u64,
 }
 
@@ -181,6 +182,25 @@ fn axpy(y: &[f64; 6], h: f64, terms: &[(f64, &[f64; 6])]) -> [f64; 6] {
     r
 }
 
+/// The nearest orientation tensor in the sense used by `--project`: negative eigenvalues
+/// clipped to zero, then the trace renormalised to one. `None` if nothing positive is left.
+pub fn project_onto_physical(a: &SymTensor) -> Option<SymTensor> {
+    let e = symmetric_eigen(a);
+    let clipped = e.values.map(|l| l.max(0.0));
+    let s: f64 = clipped.iter().sum();
+    if !(s > 0.0) {
+        return None;
+    }
+    let mut r = [0.0; 6];
+    for n in 0..3 {
+        let v = e.vectors[n];
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            r[k] += clipped[n] / s * v[i] * v[j];
+        }
+    }
+    Some(SymTensor(r))
+}
+
 struct Monitor<'o> {
     opts: &'o IntegratorOptions,
     report: SolveReport,
@@ -204,23 +224,14 @@ impl Monitor<'_> {
         let e = symmetric_eigen(&a);
         let lmin = e.values[2];
         if self.opts.project && (lmin < 0.0 || drift > 1e-12) {
-            let clipped = e.values.map(|l| l.max(0.0));
-            let s: f64 = clipped.iter().sum();
-            if s <= 0.0 {
+            let Some(r) = project_onto_physical(&a) else {
                 return Err(SolveError::Unphysical {
                     t,
                     reason: "no positive eigenvalue left to project onto".into(),
                     a,
                 });
-            }
-            let mut r = [0.0; 6];
-            for n in 0..3 {
-                let v = e.vectors[n];
-                for (k, &(i, j)) in PAIRS.iter().enumerate() {
-                    r[k] += clipped[n] / s * v[i] * v[j];
-                }
-            }
-            *y = r;
+            };
+            *y = r.0;
             self.report.projections += 1;
             self.report.max_trace_drift = self.report.max_trace_drift.max(drift);
             self.report.min_eigenvalue = self.report.min_eigenvalue.min(lmin);
@@ -395,7 +406,9 @@ fn fixed_step(
             if to >= t_new {
                 out.push(y_new);
             } else {
-                out.push(hermite(&y, &fy, &y_new, &f_new, h, (to - t) / h));
+                let mut v = hermite(&y, &fy, &y_new, &f_new, h, (to - t) / h);
+                mon.accept(to, &mut v)?;
+                out.push(v);
             }
             next_out += 1;
         }
@@ -618,6 +631,8 @@ fn dopri5(
                         for i in 0..6 {
                             v[i] = y[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
                         }
+                        // The interpolant can dip below the step ends: check it too.
+                        mon.accept(to, &mut v)?;
                         out.push(v);
                     }
                     next_out += 1;

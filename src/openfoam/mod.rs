@@ -1,1 +1,22 @@
 //! OpenFOAM file I/O (field parser, dictionary writer) and case building.
+//!
+//! * [`field`]: reading fields (`vol*Field`, ASCII/binary, gzip, uniform/non-uniform,
+//!   compact `N{v}`), cell centres, label lists, time directories, decomposed cases;
+//! * [`dict`]: writing dictionaries that look hand-written and that OpenFOAM reads;
+//! * [`parse`]: the generic nom-based parser under [`field`];
+//! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
+//!   entry.
+
+pub mod dict;
+pub mod error;
+pub mod field;
+pub mod parse;
+
+pub use error::{FoamError, Loc};
+pub use field::{
+    mesh_n_cells, processor_dirs, read_case_field, read_cell_centres, read_decomposed_field,
+    read_dict, read_field, read_label_list, read_scalar_field, read_symm_tensor_field,
+    read_tensor_field, read_vector_field, time_dirs, time_dirs_nonzero, Field, FieldClass,
+    FieldValues, Geometry, Patch, ValueKind,
+};
+pub use parse::{Arch, Format, Header};
