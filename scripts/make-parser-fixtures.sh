@@ -9,7 +9,8 @@
 # OpenFOAM wrote are copied into tests/data/openfoam/<variant>/0/.
 #
 # Variants: ascii, binary, ascii-gz, binary-gz, uniform (uniform internal fields),
-# decomposed (binary, 2 processors: processor*/0/{A,U} + cellProcAddressing).
+# decomposed (binary, 2 processors: processor*/0/{A,U} and the processor mesh files
+# cellProcAddressing, faceProcAddressing, boundary).
 #
 # Needs OpenFOAM (tested with Debian's v1912). Usage: scripts/make-parser-fixtures.sh
 set -euo pipefail
@@ -275,6 +276,11 @@ build_variant() {
             [ -f "$g" ] && cp "$g" "$out/$name/0/"
         done
     done
+    if [ "$set" = uniform ]; then
+        # mesh size for uniform fields (owner's header note has nCells)
+        mkdir -p "$out/$name/constant/polyMesh"
+        cp "$c/constant/polyMesh/owner" "$out/$name/constant/polyMesh/"
+    fi
     if [ "$name" = binary ]; then
         # decomposed copy of the binary case
         run "$c" decomposePar -force
@@ -282,8 +288,9 @@ build_variant() {
         for p in 0 1; do
             mkdir -p "$out/decomposed/processor$p/0" "$out/decomposed/processor$p/constant/polyMesh"
             cp "$c/processor$p/0/A" "$c/processor$p/0/U" "$out/decomposed/processor$p/0/"
-            cp "$c/processor$p/constant/polyMesh/cellProcAddressing" \
-                "$out/decomposed/processor$p/constant/polyMesh/"
+            for m in cellProcAddressing faceProcAddressing boundary; do
+                cp "$c/processor$p/constant/polyMesh/$m" "$out/decomposed/processor$p/constant/polyMesh/"
+            done
         done
     fi
 }

@@ -54,7 +54,10 @@ pub enum Value {
     /// `uniform v` (one component: a scalar; several: a `( ... )` tuple).
     Uniform(Vec<f64>),
     /// `nonuniform List<T> N (...)`, flat row-major.
-    NonUniform { kind: ValueKind, data: Vec<f64> },
+    NonUniform {
+        kind: ValueKind,
+        data: Vec<f64>,
+    },
     /// A `{ ... }` dictionary (as a list item, e.g. blockMesh's boundary list).
     Dict(Dict),
     /// Text written as is.
@@ -260,20 +263,23 @@ impl FoamFileWriter {
 
     /// The file's text.
     pub fn render(&self) -> Result<String, FoamError> {
-        self.render_inner().map_err(|(entry, msg)| FoamError::Write {
-            path: self.object.clone().into(),
-            entry,
-            msg,
-        })
+        self.render_inner()
+            .map_err(|(entry, msg)| FoamError::Write {
+                path: self.object.clone().into(),
+                entry,
+                msg,
+            })
     }
 
     /// Renders and writes atomically to `path`; on error nothing is written.
     pub fn write(&self, path: &Path) -> Result<(), FoamError> {
-        let text = self.render_inner().map_err(|(entry, msg)| FoamError::Write {
-            path: path.to_path_buf(),
-            entry,
-            msg,
-        })?;
+        let text = self
+            .render_inner()
+            .map_err(|(entry, msg)| FoamError::Write {
+                path: path.to_path_buf(),
+                entry,
+                msg,
+            })?;
         write_atomic(path, text.as_bytes()).map_err(|e| FoamError::io(path, e))
     }
 
@@ -414,7 +420,13 @@ fn render_dict(
     Ok(())
 }
 
-fn render_sub(key: &str, sub: &Dict, level: usize, path: &str, out: &mut String) -> RenderResult<()> {
+fn render_sub(
+    key: &str,
+    sub: &Dict,
+    level: usize,
+    path: &str,
+    out: &mut String,
+) -> RenderResult<()> {
     let ind = indent_str(level);
     out.push_str(&ind);
     out.push_str(&keyword(key));
@@ -456,7 +468,7 @@ fn tuple(v: &[f64], path: &str) -> RenderResult<String> {
 
 fn check_field(kind: ValueKind, data: &[f64], path: &str) -> RenderResult<usize> {
     let n = kind.n_components();
-    if data.len() % n != 0 {
+    if !data.len().is_multiple_of(n) {
         return Err((
             path.to_string(),
             format!(
@@ -508,7 +520,11 @@ fn inline_value(v: &Value, path: &str) -> RenderResult<Option<String>> {
                 .chunks(kind.n_components())
                 .map(|c| tuple(c, path))
                 .collect::<RenderResult<Vec<_>>>()?;
-            format!("nonuniform List<{}> {n}({})", kind.type_name(), rows.join(" "))
+            format!(
+                "nonuniform List<{}> {n}({})",
+                kind.type_name(),
+                rows.join(" ")
+            )
         }
         Value::List(items) | Value::Seq(items) => {
             let mut parts = Vec::with_capacity(items.len());
@@ -588,7 +604,12 @@ fn render_block(v: &Value, level: usize, path: &str, out: &mut String) -> Render
 
 /// `nonuniform List<T>\nN\n(\nrow\n...\n)\n` as OpenFOAM writes long fields (the `;`
 /// then goes on a line of its own, as in OpenFOAM's files).
-fn render_long_field(kind: ValueKind, data: &[f64], path: &str, out: &mut String) -> RenderResult<()> {
+fn render_long_field(
+    kind: ValueKind,
+    data: &[f64],
+    path: &str,
+    out: &mut String,
+) -> RenderResult<()> {
     let n = check_field(kind, data, path)?;
     out.push_str(&format!("nonuniform List<{}>\n{n}\n(\n", kind.type_name()));
     for row in data.chunks(kind.n_components()) {
@@ -614,9 +635,10 @@ mod tests {
             .blank()
             .sub(
                 "divSchemes",
-                Dict::new()
-                    .entry("default", "none")
-                    .entry("div(phi,U)", Value::seq(["Gauss", "linearUpwind", "grad(U)"])),
+                Dict::new().entry("default", "none").entry(
+                    "div(phi,U)",
+                    Value::seq(["Gauss", "linearUpwind", "grad(U)"]),
+                ),
             )
             .entry(
                 "boundary",
@@ -624,7 +646,10 @@ mod tests {
                     Value::word("inlet"),
                     Dict::new()
                         .entry("type", "patch")
-                        .entry("faces", Value::list([Value::list([0, 4, 7, 3].map(Value::from))]))
+                        .entry(
+                            "faces",
+                            Value::list([Value::list([0, 4, 7, 3].map(Value::from))]),
+                        )
                         .into(),
                 ]),
             )
@@ -661,8 +686,14 @@ boundary
 ";
         assert!(text.contains(expected), "{text}");
         assert!(text.contains("boundary\n(\n    inlet\n    {\n        type            patch;\n        faces           ((0 4 7 3));\n    }\n);\n"), "{text}");
-        assert!(text.contains("\".*\"\n{\n    type            zeroGradient;\n}\n"), "{text}");
-        assert!(text.contains("    location    \"system\";\n    object      controlDict;\n"), "{text}");
+        assert!(
+            text.contains("\".*\"\n{\n    type            zeroGradient;\n}\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("    location    \"system\";\n    object      controlDict;\n"),
+            "{text}"
+        );
     }
 
     #[test]
@@ -672,7 +703,10 @@ boundary
             .body(Dict::new().entry("internalField", Value::nonuniform_symm_tensor(&data)))
             .render()
             .unwrap();
-        assert!(text.contains("internalField   nonuniform List<symmTensor>\n11\n(\n(0 0 0 1 0 1)\n"), "{text}");
+        assert!(
+            text.contains("internalField   nonuniform List<symmTensor>\n11\n(\n(0 0 0 1 0 1)\n"),
+            "{text}"
+        );
         let bad = FoamFileWriter::new("dictionary", "x")
             .body(Dict::new().sub("a", Dict::new().entry("b", Value::word("two words"))));
         match bad.render().unwrap_err() {

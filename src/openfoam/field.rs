@@ -350,14 +350,20 @@ pub fn field_from_bytes(path: &Path, bytes: &[u8]) -> Result<Field, FoamError> {
 }
 
 fn field_from_parsed(path: &Path, parsed: &Parsed) -> Result<Field, FoamError> {
-    let header = parsed.header.as_ref().ok_or_else(|| FoamError::MissingEntry {
-        path: path.to_path_buf(),
-        entry: "FoamFile".into(),
-    })?;
-    let class_name = header.class.as_deref().ok_or_else(|| FoamError::MissingEntry {
-        path: path.to_path_buf(),
-        entry: "FoamFile/class".into(),
-    })?;
+    let header = parsed
+        .header
+        .as_ref()
+        .ok_or_else(|| FoamError::MissingEntry {
+            path: path.to_path_buf(),
+            entry: "FoamFile".into(),
+        })?;
+    let class_name = header
+        .class
+        .as_deref()
+        .ok_or_else(|| FoamError::MissingEntry {
+            path: path.to_path_buf(),
+            entry: "FoamFile/class".into(),
+        })?;
     let class = FieldClass::from_name(class_name).ok_or_else(|| FoamError::WrongClass {
         path: path.to_path_buf(),
         loc: header.loc,
@@ -373,15 +379,19 @@ fn field_from_parsed(path: &Path, parsed: &Parsed) -> Result<Field, FoamError> {
         f.strip_suffix(".gz").map(str::to_string).unwrap_or(f)
     });
     let dimensions = body.get_tokens("dimensions").map(dimension_string);
-    let internal_entry = body.get("internalField").ok_or_else(|| FoamError::MissingEntry {
-        path: path.to_path_buf(),
-        entry: "internalField".into(),
-    })?;
+    let internal_entry = body
+        .get("internalField")
+        .ok_or_else(|| FoamError::MissingEntry {
+            path: path.to_path_buf(),
+            entry: "internalField".into(),
+        })?;
     let internal = values_of(path, body, internal_entry, "internalField", class.kind)?;
-    let bf = body.get("boundaryField").ok_or_else(|| FoamError::MissingEntry {
-        path: path.to_path_buf(),
-        entry: "boundaryField".into(),
-    })?;
+    let bf = body
+        .get("boundaryField")
+        .ok_or_else(|| FoamError::MissingEntry {
+            path: path.to_path_buf(),
+            entry: "boundaryField".into(),
+        })?;
     let EntryValue::Dict(bf_dict) = &bf.value else {
         return Err(FoamError::Invalid {
             path: path.to_path_buf(),
@@ -466,7 +476,10 @@ fn values_of(
         msg,
     };
     let EntryValue::Tokens(tokens) = &entry.value else {
-        return Err(invalid(entry.loc, "expected a value, found a dictionary".into()));
+        return Err(invalid(
+            entry.loc,
+            "expected a value, found a dictionary".into(),
+        ));
     };
     match tokens.as_slice() {
         [t] => match &t.kind {
@@ -515,7 +528,10 @@ fn values_of(
                     entry: name.to_string(),
                     what: format!("list type '{w}'"),
                 }),
-                _ => Err(invalid(l.loc, "expected 'List<T>' after 'nonuniform'".into())),
+                _ => Err(invalid(
+                    l.loc,
+                    "expected 'List<T>' after 'nonuniform'".into(),
+                )),
             }
         }
         [] => Err(invalid(entry.loc, "empty value".into())),
@@ -547,12 +563,15 @@ fn read_rows<const N: usize>(path: &Path, kind: ValueKind) -> Result<Vec<[f64; N
     let f = read_field(path)?;
     expect_kind(&f, kind)?;
     let n = if f.n_cells().is_none() {
-        let case = path.parent().and_then(Path::parent).ok_or_else(|| FoamError::Invalid {
-            path: f.source.clone(),
-            loc: f.internal_loc,
-            entry: "internalField".into(),
-            msg: "uniform internalField and no case directory to size it".into(),
-        })?;
+        let case = path
+            .parent()
+            .and_then(Path::parent)
+            .ok_or_else(|| FoamError::Invalid {
+                path: f.source.clone(),
+                loc: f.internal_loc,
+                entry: "internalField".into(),
+                msg: "uniform internalField and no case directory to size it".into(),
+            })?;
         Some(mesh_n_cells(case)?)
     } else {
         None
@@ -771,9 +790,9 @@ pub fn read_decomposed_field(case: &Path, time: &str, name: &str) -> Result<Fiel
     let total: usize = parts.iter().map(|p| p.2.len()).sum();
 
     // Internal field.
-    let all_same_uniform = parts
-        .iter()
-        .all(|p| matches!(&p.1.internal, FieldValues::Uniform(v) if Some(v) == first.internal_uniform()));
+    let all_same_uniform = parts.iter().all(
+        |p| matches!(&p.1.internal, FieldValues::Uniform(v) if Some(v) == first.internal_uniform()),
+    );
     let internal = if all_same_uniform {
         first.internal.clone()
     } else {
@@ -936,7 +955,8 @@ mod tests {
         field_from_bytes(Path::new("mem/A"), s.as_bytes())
     }
 
-    const HEAD: &str = "FoamFile { version 2.0; format ascii; class volSymmTensorField; object A; }\n";
+    const HEAD: &str =
+        "FoamFile { version 2.0; format ascii; class volSymmTensorField; object A; }\n";
 
     #[test]
     fn uniform_and_compact() {
@@ -972,7 +992,14 @@ mod tests {
         ))
         .unwrap_err();
         assert!(
-            matches!(e, FoamError::LengthMismatch { expected: 6, found: 3, .. }),
+            matches!(
+                e,
+                FoamError::LengthMismatch {
+                    expected: 6,
+                    found: 3,
+                    ..
+                }
+            ),
             "{e}"
         );
         let e = field(&format!(
@@ -980,7 +1007,14 @@ mod tests {
         ))
         .unwrap_err();
         assert!(
-            matches!(e, FoamError::LengthMismatch { expected: 6, found: 5, .. }),
+            matches!(
+                e,
+                FoamError::LengthMismatch {
+                    expected: 6,
+                    found: 5,
+                    ..
+                }
+            ),
             "{e}"
         );
     }

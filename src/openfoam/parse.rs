@@ -109,7 +109,10 @@ pub enum TokenKind {
     /// `uniform <value>`: the value's components.
     Uniform(Vec<f64>),
     /// `List<T> ...` of a numeric type, flat row-major.
-    List { kind: ValueKind, values: FieldValues },
+    List {
+        kind: ValueKind,
+        values: FieldValues,
+    },
     /// `List<label> ...` or the body of a `labelList` file.
     Labels(Vec<i64>),
 }
@@ -339,7 +342,11 @@ impl<'a> Parser<'a> {
                 (o, l) if o <= offset => (o, l),
                 _ => (0, 1),
             };
-            let line = line + self.src[from..offset].iter().filter(|&&c| c == b'\n').count();
+            let line = line
+                + self.src[from..offset]
+                    .iter()
+                    .filter(|&&c| c == b'\n')
+                    .count();
             self.line_cache.set((offset, line));
             line
         });
@@ -485,19 +492,17 @@ impl<'a> Parser<'a> {
                     TokenKind::Punct(c as char)
                 } else {
                     let s = std::str::from_utf8(text).map_err(|_| self.bad_number(start, text))?;
-                    if s.bytes().all(|b| b.is_ascii_digit() || b == b'-' || b == b'+') {
+                    if s.bytes()
+                        .all(|b| b.is_ascii_digit() || b == b'-' || b == b'+')
+                    {
                         match s.parse::<i64>() {
                             Ok(i) => TokenKind::Int(i),
                             Err(_) => TokenKind::Num(
-                                s.parse::<f64>()
-                                    .map_err(|_| self.bad_number(start, text))?,
+                                s.parse::<f64>().map_err(|_| self.bad_number(start, text))?,
                             ),
                         }
                     } else {
-                        TokenKind::Num(
-                            s.parse::<f64>()
-                                .map_err(|_| self.bad_number(start, text))?,
-                        )
+                        TokenKind::Num(s.parse::<f64>().map_err(|_| self.bad_number(start, text))?)
                     }
                 }
             }
@@ -553,9 +558,7 @@ impl<'a> Parser<'a> {
                 self.advance_to(rest);
                 Ok(v)
             }
-            Err(_) if self.pos >= self.src.len() => {
-                Err(self.truncated(start, "expected a number"))
-            }
+            Err(_) if self.pos >= self.src.len() => Err(self.truncated(start, "expected a number")),
             Err(_) => {
                 let r = self.rest();
                 let n = r
@@ -607,10 +610,13 @@ impl<'a> Parser<'a> {
             match self.peek() {
                 None if top => break,
                 None => {
-                    return Err(self.truncated(self.pos, format!(
-                        "dictionary opened at {} has no closing '}}'",
-                        self.loc_at(open.saturating_sub(1))
-                    )))
+                    return Err(self.truncated(
+                        self.pos,
+                        format!(
+                            "dictionary opened at {} has no closing '}}'",
+                            self.loc_at(open.saturating_sub(1))
+                        ),
+                    ))
                 }
                 Some(b'}') if top => return Err(self.syntax(self.pos, "unexpected '}'")),
                 Some(b'}') => {
@@ -716,7 +722,10 @@ impl<'a> Parser<'a> {
                     if open.is_empty() {
                         "missing ';'".to_string()
                     } else {
-                        format!("missing closing bracket for '{}'", open[open.len() - 1] as char)
+                        format!(
+                            "missing closing bracket for '{}'",
+                            open[open.len() - 1] as char
+                        )
                     },
                 ));
             };
@@ -737,11 +746,7 @@ impl<'a> Parser<'a> {
                         loc,
                     });
                 }
-                b'{' if matches!(
-                    tokens.last().map(|t| &t.kind),
-                    Some(TokenKind::Int(_))
-                ) =>
-                {
+                b'{' if matches!(tokens.last().map(|t| &t.kind), Some(TokenKind::Int(_))) => {
                     self.pos += 1;
                     open.push(c);
                     tokens.push(Token {
@@ -865,10 +870,9 @@ impl<'a> Parser<'a> {
         let start = self.pos;
         let declared = match self.peek() {
             Some(c) if c.is_ascii_digit() => {
-                let (rest, digits) = take_while1::<_, _, NomErr<'_>>(|c: u8| c.is_ascii_digit())(
-                    self.rest(),
-                )
-                .map_err(|_| self.syntax(start, "expected a list size"))?;
+                let (rest, digits) =
+                    take_while1::<_, _, NomErr<'_>>(|c: u8| c.is_ascii_digit())(self.rest())
+                        .map_err(|_| self.syntax(start, "expected a list size"))?;
                 let n = std::str::from_utf8(digits)
                     .ok()
                     .and_then(|s| s.parse::<usize>().ok())
@@ -1050,7 +1054,9 @@ impl<'a> Parser<'a> {
                     format!(
                         "binary List<{}> of {n} elements needs {} bytes, {avail} left",
                         elem.name(),
-                        n.saturating_mul(ncomp).saturating_mul(width).saturating_add(1)
+                        n.saturating_mul(ncomp)
+                            .saturating_mul(width)
+                            .saturating_add(1)
                     ),
                 )
             })?;
@@ -1216,7 +1222,9 @@ mod tests {
     fn errors_have_lines() {
         let e = parse("a 1;\nb List<scalar> 3(1 2\n x);").unwrap_err();
         match e {
-            FoamError::BadNumber { loc, entry, text, .. } => {
+            FoamError::BadNumber {
+                loc, entry, text, ..
+            } => {
                 assert_eq!(loc.line, Some(3));
                 assert_eq!(entry, "b");
                 assert_eq!(text, "x");
