@@ -715,3 +715,47 @@ fn foam_dictionary_reads_written_dictionary() {
         read_field(&path).unwrap().internal
     );
 }
+
+#[test]
+fn parsed_fields_write_back_identically() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["A", "U", "T", "p", "C"] {
+        let f = read_field(&field_path("binary", name)).unwrap();
+        let out = dir.path().join(name);
+        foamfit::openfoam::dict::field_writer(&f)
+            .write(&out)
+            .unwrap();
+        let back = read_field(&out).unwrap();
+        assert_eq!(back.internal, f.internal, "{name}");
+        assert_eq!(back.boundary, f.boundary, "{name}");
+        assert_eq!(back.dimensions, f.dimensions, "{name}");
+        assert_eq!(back.class, f.class, "{name}");
+    }
+    // OpenFOAM reads the written A and gets the same values.
+    if let Some(mut cmd) = foam_dictionary() {
+        let out = cmd
+            .args(["-entry", "internalField", "-value"])
+            .arg(dir.path().join("A"))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        let nums: Vec<f64> = text
+            .replace(['(', ')'], " ")
+            .split_whitespace()
+            .filter_map(|t| t.parse().ok())
+            .collect();
+        // "12" then 12 x 6 components.
+        assert_eq!(nums.len(), 1 + N * 6, "{text}");
+        // foamDictionary prints with OpenFOAM's default 6 significant digits.
+        for i in 0..N {
+            for (got, want) in nums[1 + 6 * i..7 + 6 * i].iter().zip(a_known(i)) {
+                assert!((got - want).abs() < 1e-6, "cell {i}: {got} vs {want}");
+            }
+        }
+    }
+}

@@ -25,7 +25,7 @@
 use std::path::Path;
 
 use super::error::FoamError;
-use super::field::{FieldValues, ValueKind};
+use super::field::{Field, FieldValues, ValueKind};
 use crate::fsutil::write_atomic;
 
 /// Column at which values start (after the keyword), as in OpenFOAM's files.
@@ -319,6 +319,46 @@ impl FoamFileWriter {
         );
         Ok(out)
     }
+}
+
+/// A writer for `field` as an ASCII field file (class, dimensions, internalField,
+/// boundaryField with each patch's `type` and `value`). [`Field`] keeps only those, so
+/// other patch entries of a parsed file (e.g. `inletValue`) are not written. `location`
+/// is the name of the directory the field came from (e.g. `0`).
+pub fn field_writer(field: &Field) -> FoamFileWriter {
+    let kind = field.class.kind;
+    let mut boundary = Dict::new();
+    for patch in &field.boundary {
+        let mut d = Dict::new().entry("type", Value::word(patch.patch_type.clone()));
+        if let Some(v) = &patch.value {
+            d.push_entry("value", Value::field(kind, v));
+        }
+        boundary.push_sub(patch.name.clone(), d);
+    }
+    let body = Dict::new()
+        .entry(
+            "dimensions",
+            Value::Raw(
+                field
+                    .dimensions
+                    .clone()
+                    .unwrap_or_else(|| "[0 0 0 0 0 0 0]".into()),
+            ),
+        )
+        .blank()
+        .entry("internalField", Value::field(kind, &field.internal))
+        .blank()
+        .sub("boundaryField", boundary);
+    let mut w = FoamFileWriter::new(field.class.name(), field.name.clone()).body(body);
+    if let Some(dir) = field
+        .source
+        .parent()
+        .and_then(|p| p.file_name())
+        .and_then(|n| n.to_str())
+    {
+        w = w.location(dir);
+    }
+    w
 }
 
 type RenderResult<T> = Result<T, (String, String)>;

@@ -223,6 +223,8 @@ pub struct Field {
     pub source: PathBuf,
     /// Where `internalField` is in the file.
     pub internal_loc: Loc,
+    /// Where the header's `class` is in the file.
+    pub class_loc: Loc,
 }
 
 impl Field {
@@ -439,6 +441,7 @@ fn field_from_parsed(path: &Path, parsed: &Parsed) -> Result<Field, FoamError> {
         format: header.format,
         source: path.to_path_buf(),
         internal_loc: internal_entry.loc,
+        class_loc: header.loc,
     })
 }
 
@@ -546,10 +549,7 @@ fn expect_kind(field: &Field, kind: ValueKind) -> Result<(), FoamError> {
     if field.class.kind != kind || field.class.geometry != Geometry::Vol {
         return Err(FoamError::WrongClass {
             path: field.source.clone(),
-            loc: Loc {
-                line: Some(1),
-                offset: 0,
-            },
+            loc: field.class_loc,
             expected: FieldClass::vol(kind).name(),
             found: field.class.name(),
         });
@@ -858,6 +858,7 @@ pub fn read_decomposed_field(case: &Path, time: &str, name: &str) -> Result<Fiel
         format: first.format,
         source: case.join(time).join(name),
         internal_loc: first.internal_loc,
+        class_loc: first.class_loc,
     })
 }
 

@@ -62,7 +62,7 @@ pub struct Header {
     /// `note`, e.g. `"nPoints:63 nCells:12 ..."` in mesh files.
     pub note: Option<String>,
     pub arch: Arch,
-    /// Where the header starts.
+    /// Where the `class` entry is (where the header starts if it has none).
     pub loc: Loc,
 }
 
@@ -1144,7 +1144,7 @@ impl<'a> Parser<'a> {
             location: d.get_word("location").map(str::to_string),
             note: d.get_word("note").map(str::to_string),
             arch,
-            loc: self.loc_at(start),
+            loc: self.loc_at(at("class")),
         })
     }
 }
