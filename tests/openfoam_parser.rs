@@ -759,3 +759,105 @@ fn parsed_fields_write_back_identically() {
         }
     }
 }
+
+/// Case files written with the writer drive OpenFOAM itself: blockMesh reads the
+/// controlDict and a blockMeshDict (lists of dictionaries, sequences, nested lists).
+#[test]
+fn written_case_files_drive_block_mesh() {
+    if foam_dictionary().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path();
+    fs::create_dir_all(case.join("system")).unwrap();
+    let control = Dict::new()
+        .entry("application", "pimpleFoam")
+        .entry("startFrom", "startTime")
+        .entry("startTime", 0)
+        .entry("stopAt", "endTime")
+        .entry("endTime", 1.0)
+        .entry("deltaT", 0.001)
+        .entry("writeControl", "timeStep")
+        .entry("writeInterval", 100)
+        .entry("writeFormat", "binary")
+        .entry("writePrecision", 17)
+        .entry("runTimeModifiable", false);
+    FoamFileWriter::new("dictionary", "controlDict")
+        .location("system")
+        .body(control)
+        .write(&case.join("system/controlDict"))
+        .unwrap();
+    let v = |x: f64, y: f64, z: f64| Value::list([x, y, z]);
+    let face = |ids: [i64; 4]| Value::list(ids);
+    let patch = |name: &str, ty: &str, faces: Vec<Value>| {
+        [
+            Value::word(name),
+            Dict::new()
+                .entry("type", Value::word(ty))
+                .entry("faces", Value::List(faces))
+                .into(),
+        ]
+    };
+    let mut boundary = Vec::new();
+    boundary.extend(patch("inlet", "patch", vec![face([0, 4, 7, 3])]));
+    boundary.extend(patch("outlet", "patch", vec![face([1, 2, 6, 5])]));
+    boundary.extend(patch(
+        "walls",
+        "wall",
+        vec![
+            face([0, 1, 5, 4]),
+            face([3, 7, 6, 2]),
+            face([0, 3, 2, 1]),
+            face([4, 5, 6, 7]),
+        ],
+    ));
+    let mesh = Dict::new()
+        .entry("scale", 0.001)
+        .entry(
+            "vertices",
+            Value::list([
+                v(0., 0., 0.),
+                v(2., 0., 0.),
+                v(2., 3., 0.),
+                v(0., 3., 0.),
+                v(0., 0., 2.),
+                v(2., 0., 2.),
+                v(2., 3., 2.),
+                v(0., 3., 2.),
+            ]),
+        )
+        .entry(
+            "blocks",
+            Value::list([Value::seq([
+                Value::word("hex"),
+                Value::list(0..8i64),
+                Value::list([2i64, 3, 2]),
+                Value::word("simpleGrading"),
+                Value::list([1i64, 1, 1]),
+            ])]),
+        )
+        .entry("boundary", Value::List(boundary));
+    FoamFileWriter::new("dictionary", "blockMeshDict")
+        .location("system")
+        .body(mesh)
+        .write(&case.join("system/blockMeshDict"))
+        .unwrap();
+    let out = Command::new("blockMesh")
+        .arg("-case")
+        .arg(case)
+        .env("WM_PROJECT_DIR", wm_project_dir())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "blockMesh failed:\n{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The mesh OpenFOAM wrote (binary, per the controlDict) reads back.
+    assert_eq!(mesh_n_cells(case).unwrap(), N);
+    let owner = read_label_list(&case.join("constant/polyMesh/owner")).unwrap();
+    assert_eq!(owner.iter().copied().max(), Some(N as i64 - 1));
+    let b = read_dict(&case.join("constant/polyMesh/boundary")).unwrap();
+    assert_eq!(b.header.unwrap().format, Format::Binary);
+}
