@@ -59,7 +59,7 @@ pub struct SolveArgs {
     /// End time in s.
     #[arg(long)]
     pub t_end: Option<f64>,
-    /// Output interval in s. [default: t_end/300]
+    /// Output interval in s. [default: t_end/1000]
     #[arg(long)]
     pub output_interval: Option<f64>,
     /// Integrator: euler, rk4 (fixed dt) or dopri5 (adaptive). [default: dopri5]
@@ -237,7 +237,7 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
     let output_interval = args
         .output_interval
         .or(solver.output_interval)
-        .unwrap_or(t_end / 300.0);
+        .unwrap_or(t_end / 1000.0);
     if !(output_interval.is_finite() && output_interval > 0.0) {
         bail!("--output-interval must be > 0, got {output_interval}");
     }
@@ -368,6 +368,19 @@ pub fn run(args: SolveArgs) -> Result<()> {
 }
 
 fn plot_trajectory(path: &Path, tr: &Trajectory, label: &str) -> Result<()> {
-    let _ = (path, tr, label);
-    bail!("--plot: plotting is not available in this build yet")
+    use foamfit::plot::{plot_panels, Color, Panel, Series};
+    // All six components: in simple shear A13 and A23 stay zero, in general flows not.
+    let panels: Vec<Panel> = (0..6)
+        .map(|k| {
+            let mut p = Panel::new(COMPONENT_NAMES[k], "t [s]", COMPONENT_NAMES[k]);
+            let y = tr.states.iter().map(|a| a.0[k]).collect();
+            p.series
+                .push(Series::new(label, tr.times.clone(), y).with_color(Color::Blue));
+            p.legend = k == 0;
+            p
+        })
+        .collect();
+    plot_panels(path, &format!("foamfit solve: {label}"), &panels, 3)
+        .with_context(|| format!("--plot {}", path.display()))?;
+    Ok(())
 }
