@@ -231,10 +231,18 @@ bool Foam::functionObjects::fiberOrientation::execute()
 
     const word divScheme("div(" + phiName_ + ',' + schemesField_ + ')');
 
+    // Under-relaxation only for an explicit factor below 1: fvMatrix::relax(1)
+    // is not the identity (it adds a lag at inflow boundaries), and a
+    // catch-all ".*" 1 in fvSolution must not break the explicit Euler
+    // semantics
     scalar relaxCoeff = 0;
     if (mesh_.relaxEquation(schemesField_))
     {
         relaxCoeff = mesh_.equationRelaxationFactor(schemesField_);
+        if (relaxCoeff >= 1)
+        {
+            relaxCoeff = 0;
+        }
     }
 
     if (phi.dimensions() == dimVolume/dimTime)
@@ -247,7 +255,10 @@ bool Foam::functionObjects::fiberOrientation::execute()
          ==
             R
         );
-        AEqn.relax(relaxCoeff);
+        if (relaxCoeff > 0)
+        {
+            AEqn.relax(relaxCoeff);
+        }
         AEqn.solve(mesh_.solverDict(schemesField_));
     }
     else if (phi.dimensions() == dimMass/dimTime)
@@ -262,7 +273,10 @@ bool Foam::functionObjects::fiberOrientation::execute()
          ==
             rho()*R
         );
-        AEqn.relax(relaxCoeff);
+        if (relaxCoeff > 0)
+        {
+            AEqn.relax(relaxCoeff);
+        }
         AEqn.solve(mesh_.solverDict(schemesField_));
     }
     else

@@ -34,6 +34,11 @@ Description
     linear solver tolerance), as foamfit's "--scheme euler". Do not use a
     "bounded" div scheme for A (it would subtract the Sp term a second time).
 
+    Equation relaxation (fvSolution relaxationFactors/equations) is applied
+    only for a factor below 1: OpenFOAM's fvMatrix::relax(1) is not the
+    identity (it lags A at inflow boundary faces), so a catch-all ".*" 1, as
+    in the interFoam tutorials, is ignored for A.
+
     Boundary values come from A's boundary conditions (0/A). Cells with zero
     shear rate get a zero diffusion term (no NaN).
 

@@ -300,7 +300,9 @@ Foam::fv::anisotropicViscosity::anisotropicViscosity
     nuImplicitSet_(false),
     eta11_(0),
     eta12_(0),
-    eta23_(0)
+    eta23_(0),
+    calledPlain_(false),
+    calledRho_(false)
 {
     readCoeffs();
 }
@@ -314,6 +316,14 @@ void Foam::fv::anisotropicViscosity::addSup
     const label fieldi
 )
 {
+    if (!calledPlain_)
+    {
+        calledPlain_ = true;
+        Info<< "anisotropicViscosity " << name_ << ": adding div("
+            << tauName_ << ") to the " << eqn.psi().name()
+            << " equation (kinematic, addSup(eqn))" << endl;
+    }
+
     eqn += fvc::div(tauFiber(eqn.psi()));
 }
 
@@ -325,6 +335,14 @@ void Foam::fv::anisotropicViscosity::addSup
     const label fieldi
 )
 {
+    if (!calledRho_)
+    {
+        calledRho_ = true;
+        Info<< "anisotropicViscosity " << name_ << ": adding div("
+            << rho.name() << "*" << tauName_ << ") to the " << eqn.psi().name()
+            << " equation (addSup(rho, eqn))" << endl;
+    }
+
     tmp<volSymmTensorField> ttau = tauFiber(eqn.psi());
     ttau.ref() *= rho;
     eqn += fvc::div(ttau);

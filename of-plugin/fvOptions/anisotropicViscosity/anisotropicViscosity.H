@@ -158,6 +158,9 @@ class anisotropicViscosity
         //- Kinematic eta11, eta12, eta23 (eq. 11)
         scalar eta11_, eta12_, eta23_;
 
+        //- Whether each addSup variant has been called (first call logged)
+        bool calledPlain_, calledRho_;
+
 
     // Private Member Functions
 
