@@ -121,10 +121,10 @@ EOF
         apt-get update -q
     fi
     log "downloading source package openfoam=$OF_SRC_VERSION into $CACHE"
-    # apt verifies the files against the signed Sources index. The cache folder is made
-    # readable for the unprivileged _apt download user (avoids a sandbox warning).
-    chmod 755 "$CACHE"
-    (cd "$CACHE" && apt-get source -q --download-only "openfoam=$OF_SRC_VERSION") ||
+    # apt verifies the files against the signed Sources index. Downloading as root into
+    # the repository (not writable for apt's _apt sandbox user) is intended.
+    (cd "$CACHE" && apt-get source -q --download-only -o APT::Sandbox::User=root \
+        "openfoam=$OF_SRC_VERSION") ||
         die "apt-get source openfoam=$OF_SRC_VERSION failed (deb-src for bookworm main reachable?)"
     ORIG_TAR="$(find_orig)"
     [[ -s "$DSC" && -n "$ORIG_TAR" ]] ||
