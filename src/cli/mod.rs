@@ -12,7 +12,14 @@ mod solve;
 /// u2 = G x1 (flow along x2, gradient along x1) is L21 = G, i.e. `--shear-rate G` or
 /// `--velocity-gradient '0,0,0;G,0,0;0,0,0'`.
 #[derive(Parser)]
-#[command(name = "foamfit", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "foamfit",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    args_override_self = true
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -27,7 +34,25 @@ enum Command {
 }
 
 pub fn run() -> anyhow::Result<()> {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            // One line: clap's first line, without its usage block.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            anyhow::bail!("{first} (see 'foamfit --help')");
+        }
+    };
     match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Fit(args) => fit::run(args),

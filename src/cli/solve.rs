@@ -33,14 +33,14 @@ pub struct SolveArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub b: Option<String>,
     /// Geometric fiber aspect ratio l/d.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub aspect_ratio: Option<f64>,
     /// Map the geometric aspect ratio to an ellipsoid's: zhang (paper eq. 17) or none.
     /// [default: zhang]
     #[arg(long)]
     pub equivalent: Option<Equivalent>,
     /// Fiber volume fraction (for the C_I correlations).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub volume_fraction: Option<f64>,
     /// Velocity gradient L_ij = du_i/dx_j as 'L11,L12,L13;L21,L22,L23;L31,L32,L33'.
     /// Simple shear u2 = G x1 is '0,0,0;G,0,0;0,0,0'.
@@ -57,22 +57,22 @@ pub struct SolveArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub a0: Option<String>,
     /// End time in s.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub t_end: Option<f64>,
     /// Output interval in s. [default: t_end/1000]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub output_interval: Option<f64>,
     /// Integrator: euler, rk4 (fixed dt) or dopri5 (adaptive). [default: dopri5]
     #[arg(long)]
     pub scheme: Option<Scheme>,
     /// Time step of euler and rk4 in s. [default: 0.025, the paper's]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Relative tolerance of dopri5. [default: 1e-8]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rtol: Option<f64>,
     /// Absolute tolerance of dopri5. [default: 1e-10]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub atol: Option<f64>,
     /// Closure approximation: ibof5, hybrid, quadratic, linear, orw3. [default: ibof5]
     #[arg(long)]
