@@ -860,4 +860,33 @@ fn written_case_files_drive_block_mesh() {
     assert_eq!(owner.iter().copied().max(), Some(N as i64 - 1));
     let b = read_dict(&case.join("constant/polyMesh/boundary")).unwrap();
     assert_eq!(b.header.unwrap().format, Format::Binary);
+
+    // The compact form N{value}, which OpenFOAM reads but does not write for fields:
+    // OpenFOAM's binary rewrite of a compact list must parse to the same values.
+    fs::create_dir_all(case.join("0")).unwrap();
+    let compact = "FoamFile { version 2.0; format ascii; class volVectorField; object U; }\n\
+        dimensions [0 1 -1 0 0 0 0];\n\
+        internalField nonuniform List<vector> 12{(1 0 -0.5)};\n\
+        boundaryField { inlet { type fixedValue; value nonuniform List<vector> 1{(2 0 0)}; }\n\
+        \".*\" { type zeroGradient; } }\n";
+    let input = write_tmp(&case.join("0"), "U", compact.as_bytes());
+    let ours = read_field(&input).unwrap();
+    assert_eq!(ours.n_cells(), Some(N));
+    let out = Command::new("foamFormatConvert")
+        .args(["-noConstant", "-case"])
+        .arg(case)
+        .env("WM_PROJECT_DIR", wm_project_dir())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let theirs = read_field(&case.join("0/U")).unwrap();
+    assert_eq!(theirs.format, Format::Binary);
+    // foamFormatConvert rewrites the list as a (binary) nonuniform list of 12.
+    assert_eq!(theirs.internal, ours.internal);
+    assert_eq!(theirs.n_cells(), Some(N));
+    assert_eq!(theirs.boundary, ours.boundary);
 }

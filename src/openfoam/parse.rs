@@ -1255,6 +1255,42 @@ mod tests {
     }
 
     #[test]
+    fn binary_arch_sizes() {
+        let mut b =
+            b"FoamFile { format binary; class labelList; arch \"LSB;label=64;scalar=32\"; }\n3\n("
+                .to_vec();
+        for x in [7i64, -1, 1 << 40] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        b.extend_from_slice(b")\n// end\n");
+        let p = parse_bytes(Path::new("t"), &b).unwrap();
+        assert_eq!(
+            p.body.get_tokens("").unwrap()[0].kind,
+            TokenKind::Labels(vec![7, -1, 1 << 40])
+        );
+        let mut b = b"FoamFile { format binary; class x; arch \"LSB;label=32;scalar=32\"; }\na List<vector> 1\n(".to_vec();
+        for x in [1.5f32, -2.0, 0.25] {
+            b.extend_from_slice(&x.to_le_bytes());
+        }
+        b.extend_from_slice(b");\nb List<scalar> 0();\n");
+        let p = parse_bytes(Path::new("t"), &b).unwrap();
+        assert_eq!(
+            p.body.get_tokens("a").unwrap()[1].kind,
+            TokenKind::List {
+                kind: ValueKind::Vector,
+                values: FieldValues::NonUniform {
+                    n_components: 3,
+                    data: vec![1.5, -2.0, 0.25]
+                }
+            }
+        );
+        assert!(matches!(
+            &p.body.get_tokens("b").unwrap()[1].kind,
+            TokenKind::List { values, .. } if values.is_empty()
+        ));
+    }
+
+    #[test]
     fn deep_nesting_is_an_error_not_a_crash() {
         let s = "a { ".repeat(10_000);
         assert!(parse(&s).is_err());
