@@ -53,6 +53,11 @@ Description
     acts only in one phase: tauFiber is multiplied by the (clipped to [0,1])
     phase fraction field named by 'phase'.
 
+    Note: eqs. 10-11 are implemented as printed in the paper. At phi -> 0
+    they do not reduce to the Newtonian 2 etaM D (eta11 -> 0 instead of the
+    Trouton value 3 etaM; e.g. an isotropic A gives about 1.6 etaM D, and
+    extension along aligned fibers gives no stress).
+
     If the orientation field is not registered when first needed, it is read
     from the time directory (MUST_READ, NO_WRITE) and registered; without the
     fiberOrientation function object it then stays constant.
