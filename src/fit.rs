@@ -61,6 +61,7 @@ use std::fmt;
 use std::path::PathBuf;
 use std::str::FromStr;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Cost of an invalid parameter set (plus the size of the violation). MSE6 of any
@@ -70,6 +71,9 @@ pub const PENALTY: f64 = 10.0;
 pub const C_PSD_TOL: f64 = 1e-12;
 /// Relative MSE6 rise (for a +-10 % move) under which a parameter is "not determined".
 pub const UNDETERMINED_RISE: f64 = 1e-3;
+/// Repairs of a point whose ARD diffusion tensor is not PSD (see
+/// [`Objective::evaluate_repaired`]).
+pub const REPAIR_ITERATIONS: usize = 3;
 /// Relative move of the local sensitivity.
 pub const SENSITIVITY_STEP: f64 = 0.1;
 
@@ -222,6 +226,15 @@ impl Budget {
         }
     }
 
+    /// The budget of the nested models fitted first (one level lower: their one or two
+    /// parameters converge with less).
+    pub fn nested(self) -> Budget {
+        match self {
+            Budget::Quick | Budget::Default => Budget::Quick,
+            Budget::Thorough => Budget::Default,
+        }
+    }
+
     /// The settings for a model with `dim` parameters.
     pub fn settings(self, dim: usize) -> BudgetSettings {
         let d = dim;
@@ -232,16 +245,16 @@ impl Budget {
                 nm_starts: 1,
                 nm_max_iters: 40 * d as u64,
                 nm_restarts: 0,
-                realization_nm_iters: 15 * d as u64,
+                realization_nm_iters: 10 * d as u64,
                 realization_ga: false,
             },
             Budget::Default => BudgetSettings {
                 population: 12 + 6 * d,
                 generations: 8 + 3 * d,
                 nm_starts: 2,
-                nm_max_iters: 80 * d as u64,
-                nm_restarts: 1,
-                realization_nm_iters: 20 * d as u64,
+                nm_max_iters: 35 * d as u64,
+                nm_restarts: 2,
+                realization_nm_iters: 15 * d as u64,
                 realization_ga: false,
             },
             Budget::Thorough => BudgetSettings {
@@ -433,10 +446,32 @@ pub enum Outcome {
         per_component: [f64; 6],
     },
     Invalid {
+        what: Violation,
         reason: String,
         /// How far outside the valid set (0 when not measurable).
         violation: f64,
     },
+}
+
+/// Why a parameter set is not valid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Violation {
+    /// `C_I < 0`, `kappa` outside `(0, 1]`, or `b1 < 0`.
+    Bounds,
+    /// The ARD diffusion tensor `C` is not positive semi-definite somewhere on the trajectory.
+    DiffusionNotPsd,
+    /// The solve failed (left the physical set, too stiff) or gave a non-finite MSE6.
+    Solve,
+}
+
+impl Violation {
+    pub fn label(self) -> &'static str {
+        match self {
+            Violation::Bounds => "out of bounds",
+            Violation::DiffusionNotPsd => "C not PSD",
+            Violation::Solve => "solve fails",
+        }
+    }
 }
 
 impl Outcome {
@@ -460,7 +495,7 @@ pub struct Objective<'a> {
     pub setup: &'a FitSetup,
     pub target: &'a Target,
     pub defs: Vec<ParamDef>,
-    evaluations: AtomicU64,
+    evaluations: Arc<AtomicU64>,
     progress: &'a dyn Progress,
 }
 
@@ -476,13 +511,29 @@ impl<'a> Objective<'a> {
             setup,
             target,
             defs: param_defs(kind)?,
-            evaluations: AtomicU64::new(0),
+            evaluations: Arc::new(AtomicU64::new(0)),
             progress,
         })
     }
 
     pub fn dim(&self) -> usize {
         self.defs.len()
+    }
+
+    /// The same objective with another setup (e.g. a looser integrator), sharing the
+    /// evaluation counter.
+    pub fn with_setup<'b>(&self, setup: &'b FitSetup) -> Objective<'b>
+    where
+        'a: 'b,
+    {
+        Objective {
+            kind: self.kind,
+            setup,
+            target: self.target,
+            defs: self.defs.clone(),
+            evaluations: Arc::clone(&self.evaluations),
+            progress: self.progress,
+        }
     }
 
     pub fn evaluations(&self) -> u64 {
@@ -525,6 +576,7 @@ impl<'a> Objective<'a> {
         // Parameter bounds first (cheap).
         if self.kind.uses_ci() && !(spec.ci >= 0.0 && spec.ci.is_finite()) {
             return Outcome::Invalid {
+                what: Violation::Bounds,
                 reason: format!("C_I = {} < 0", spec.ci),
                 violation: (-spec.ci).max(0.0),
             };
@@ -536,12 +588,14 @@ impl<'a> Objective<'a> {
                 (-spec.kappa).max(0.0)
             };
             return Outcome::Invalid {
+                what: Violation::Bounds,
                 reason: format!("kappa = {} outside (0, 1]", spec.kappa),
                 violation: if v.is_finite() { v } else { 1e6 },
             };
         }
         if self.kind.uses_b() && spec.b[0] < 0.0 {
             return Outcome::Invalid {
+                what: Violation::Bounds,
                 reason: format!("b1 = {} < 0 makes C indefinite at A0", spec.b[0]),
                 violation: -spec.b[0],
             };
@@ -550,27 +604,17 @@ impl<'a> Objective<'a> {
             Ok(s) => s,
             Err(e) => {
                 return Outcome::Invalid {
+                    what: Violation::Solve,
                     reason: e.to_string(),
                     violation: 0.0,
                 }
             }
         };
         if self.kind.uses_b() {
-            let ard = ArdRsc {
-                xi: spec.xi(),
-                kappa: spec.kappa,
-                b: spec.b,
-            };
-            let mut worst = 0.0f64;
-            for a in &states {
-                let c = ard.diffusion_tensor(a, &self.setup.flow);
-                // Cheap exact test first; the eigenvalue only where it fails.
-                if !psd_by_minors(&c, C_PSD_TOL) {
-                    worst = worst.min(c.min_eigenvalue());
-                }
-            }
+            let worst = -self.diffusion_deficit(spec, &states);
             if worst < -C_PSD_TOL {
                 return Outcome::Invalid {
+                    what: Violation::DiffusionNotPsd,
                     reason: format!(
                         "diffusion tensor C not positive semi-definite along the trajectory (smallest eigenvalue {worst:.3e})"
                     ),
@@ -581,6 +625,7 @@ impl<'a> Objective<'a> {
         let (mse6, per_component) = mse6_of(&states, &self.target.data);
         if !mse6.is_finite() {
             return Outcome::Invalid {
+                what: Violation::Solve,
                 reason: "MSE6 is not finite".into(),
                 violation: 0.0,
             };
@@ -591,6 +636,25 @@ impl<'a> Objective<'a> {
         }
     }
 
+    /// `max(0, -min lambda_min(C(A)))` over `states`: how much `C` (ARD-RSC) misses being
+    /// positive semi-definite.
+    pub fn diffusion_deficit(&self, spec: &ModelSpec, states: &[SymTensor]) -> f64 {
+        let ard = ArdRsc {
+            xi: spec.xi(),
+            kappa: spec.kappa,
+            b: spec.b,
+        };
+        let mut worst = 0.0f64;
+        for a in states {
+            let c = ard.diffusion_tensor(a, &self.setup.flow);
+            // Cheap exact test first; the eigenvalue only where it fails.
+            if !psd_by_minors(&c, C_PSD_TOL) {
+                worst = worst.min(c.min_eigenvalue());
+            }
+        }
+        -worst
+    }
+
     /// MSE6 without the validity checks (only the solve), e.g. to re-evaluate a fitted point
     /// with another integrator.
     pub fn mse6_unconstrained(&self, spec: &ModelSpec) -> Result<f64, ProblemError> {
@@ -598,9 +662,50 @@ impl<'a> Objective<'a> {
         Ok(mse6_of(&states, &self.target.data).0)
     }
 
+    /// [`Objective::evaluate`], and for ARD-RSC a repair of a point whose `C` is not
+    /// positive semi-definite: `b1` (the isotropic part of `C`, so `lambda_min(C)` moves one
+    /// for one with it) is raised by the deficit and the model solved again, up to
+    /// [`REPAIR_ITERATIONS`] times. This puts the active constraint `lambda_min(C) = 0`
+    /// inside the search space instead of behind a penalty. Returns the (repaired) spec.
+    pub fn evaluate_repaired(&self, spec: &ModelSpec) -> (ModelSpec, Outcome) {
+        let mut spec = *spec;
+        if !self.kind.uses_b() {
+            let out = self.evaluate(&spec);
+            return (spec, out);
+        }
+        // Pre-repair on the data's states (close to the model's, and free: no solve).
+        if spec.b[0] >= 0.0 && spec.b.iter().all(|b| b.is_finite()) {
+            let deficit = self.diffusion_deficit(&spec, &self.target.data);
+            if deficit > C_PSD_TOL {
+                spec.b[0] += deficit * (1.0 + 1e-6) + 2.0 * C_PSD_TOL;
+            }
+        }
+        let mut out = self.evaluate(&spec);
+        for _ in 0..REPAIR_ITERATIONS {
+            match out {
+                Outcome::Invalid {
+                    what: Violation::DiffusionNotPsd,
+                    violation,
+                    ..
+                } => {
+                    spec.b[0] += violation * (1.0 + 1e-6) + 2.0 * C_PSD_TOL;
+                    out = self.evaluate(&spec);
+                }
+                _ => break,
+            }
+        }
+        (spec, out)
+    }
+
+    /// The spec a unit-cube point stands for (after the repair of
+    /// [`Objective::evaluate_repaired`]) and its outcome.
+    pub fn resolve_z(&self, z: &[f64]) -> (ModelSpec, Outcome) {
+        self.evaluate_repaired(&self.spec(&self.decode(z)))
+    }
+
     /// Cost in physical coordinates.
     pub fn cost(&self, x: &[f64]) -> f64 {
-        let c = self.evaluate(&self.spec(x)).cost();
+        let c = self.evaluate_repaired(&self.spec(x)).1.cost();
         if c.is_nan() {
             2.0 * PENALTY
         } else {
@@ -823,7 +928,21 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// GA + Nelder-Mead on one objective. `seeds` are physical parameter vectors.
+/// The integrator of the GA stage: for dopri5, tolerances 100x looser than the
+/// objective's (the GA only ranks; Nelder-Mead and the reported MSE6 use the objective's).
+pub fn ga_integrator(opts: &IntegratorOptions) -> IntegratorOptions {
+    match opts.scheme {
+        Scheme::Dopri5 => IntegratorOptions {
+            rtol: (opts.rtol * 100.0).min(1e-4).max(opts.rtol),
+            atol: (opts.atol * 100.0).min(1e-6).max(opts.atol),
+            ..*opts
+        },
+        _ => *opts,
+    }
+}
+
+/// GA + Nelder-Mead on one objective. `seeds` are physical parameter vectors. The result
+/// is never worse (in the objective's cost) than the best seed.
 pub fn optimize(
     obj: &Objective<'_>,
     seeds: &[Vec<f64>],
@@ -838,28 +957,44 @@ pub fn optimize(
         "GA",
         (settings.population * (settings.generations + 1)) as u64,
     );
+    let ga_setup = FitSetup {
+        integrator: ga_integrator(&obj.setup.integrator),
+        ..*obj.setup
+    };
+    let ga_obj = obj.with_setup(&ga_setup);
     let pop = genetic_algorithm(
-        obj,
+        &ga_obj,
         &zseeds,
         settings.population,
         settings.generations,
         &mut rng,
     );
-    // Nelder-Mead from the best distinct points.
-    let mut starts: Vec<Candidate> = Vec::new();
+    // Nelder-Mead from the best distinct points, costs re-evaluated with the objective's
+    // integrator.
+    let mut picked: Vec<Vec<f64>> = Vec::new();
     for c in &pop {
-        if starts.len() >= settings.nm_starts.max(1) {
+        if picked.len() >= settings.nm_starts.max(1) {
             break;
         }
-        if c.cost < PENALTY && starts.iter().all(|s| distance(&s.z, &c.z) > 0.05) {
-            starts.push(c.clone());
+        if c.cost < PENALTY && picked.iter().all(|z| distance(z, &c.z) > 0.05) {
+            picked.push(c.z.clone());
         }
     }
-    // The seeds need no refinement of their own: elitism keeps the best of them in the
-    // population, and Nelder-Mead never returns a point worse than its start.
+    // The seeds too, so that the result is never worse than them.
+    for z in &zseeds {
+        if z.iter().all(|v| (0.0..=1.0).contains(v)) && picked.iter().all(|p| p != z) {
+            picked.push(z.clone());
+        }
+    }
+    let mut starts = evaluate_all(obj, picked);
+    starts.retain(|c| c.cost < PENALTY);
+    sort_candidates(&mut starts);
+    // Refine the GA's best distinct points; a seed that is not among them is kept as it is.
+    let n_refine = settings.nm_starts.max(1).min(starts.len());
+    let kept: Vec<Candidate> = starts.split_off(n_refine);
     if starts.is_empty() {
         let reason = match pop.first() {
-            Some(c) => match obj.evaluate(&obj.spec(&obj.decode(&c.z))) {
+            Some(c) => match obj.resolve_z(&c.z).1 {
                 Outcome::Invalid { reason, .. } => reason,
                 Outcome::Valid { .. } => "unknown".into(),
             },
@@ -876,7 +1011,7 @@ pub fn optimize(
         .map(|s| nelder_mead(obj, s, 0.05, settings.nm_max_iters, settings.nm_restarts))
         .collect::<Result<Vec<_>, _>>()?;
     let mut all: Vec<Candidate> = refined;
-    all.extend(pop.into_iter().take(1));
+    all.extend(kept);
     sort_candidates(&mut all);
     all.into_iter()
         .next()
@@ -1052,8 +1187,8 @@ fn finish_fit(
     best: &Candidate,
     started: Instant,
 ) -> Result<ModelFit, FitError> {
-    let spec = obj.spec(&obj.decode(&best.z));
-    match obj.evaluate(&spec) {
+    let (spec, outcome) = obj.resolve_z(&best.z);
+    match outcome {
         Outcome::Valid {
             mse6,
             per_component,
@@ -1086,15 +1221,8 @@ pub fn fit_target(
             .last()
             .map(|f| vec![embed(&f.spec, k)])
             .unwrap_or_default();
-        let mut settings = budget.settings(obj.dim());
-        if k == kind {
-            let env = |n: &str| std::env::var(n).ok().and_then(|v| v.parse::<u64>().ok());
-            if let Some(v) = env("FF_POP") { settings.population = v as usize; }
-            if let Some(v) = env("FF_GEN") { settings.generations = v as usize; }
-            if let Some(v) = env("FF_NMI") { settings.nm_max_iters = v; }
-            if let Some(v) = env("FF_NMR") { settings.nm_restarts = v as usize; }
-            if let Some(v) = env("FF_NMS") { settings.nm_starts = v as usize; }
-        }
+        let stage_budget = if k == kind { budget } else { budget.nested() };
+        let settings = stage_budget.settings(obj.dim());
         let best = optimize(
             &obj,
             &seeds,
@@ -1121,7 +1249,7 @@ fn sensitivity(obj: &Objective<'_>, x: &[f64], mse6: f64) -> Vec<Sensitivity> {
                     Outcome::Valid { mse6: m, .. } => {
                         Probe::Rise((m - mse6) / mse6.max(f64::MIN_POSITIVE))
                     }
-                    Outcome::Invalid { reason, .. } => Probe::Invalid(short_reason(&reason)),
+                    Outcome::Invalid { what, .. } => Probe::Invalid(what.label()),
                 }
             };
             Sensitivity {
@@ -1130,18 +1258,6 @@ fn sensitivity(obj: &Objective<'_>, x: &[f64], mse6: f64) -> Vec<Sensitivity> {
             }
         })
         .collect()
-}
-
-fn short_reason(reason: &str) -> &'static str {
-    if reason.starts_with("diffusion tensor") {
-        "C not PSD"
-    } else if reason.starts_with("kappa") {
-        "kappa > 1"
-    } else if reason.starts_with("C_I") || reason.starts_with("b1") {
-        "negative"
-    } else {
-        "solve fails"
-    }
 }
 
 /// The full fit: the model (with its nested models) on the ensemble mean, every
@@ -1221,7 +1337,7 @@ pub fn fit_ensemble(
                     }
                 }
                 let r = nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?;
-                let spec = o.spec(&o.decode(&r.z));
+                let spec = o.resolve_z(&r.z).0;
                 Ok((
                     RealizationFit {
                         path: t.label.clone().into(),
