@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The README's main job: an end-to-end demo on bundled data, on a fresh Debian 12 machine as
+# root. Results (CSV, params.toml, PNG plots, OpenFOAM cases) go to demo-output/ (or $1).
+#
+#   scripts/demo.sh [OUTPUT_DIR]
+#
+# 1. solve: the paper's simple-shear cases (Fig. 7: FT with C_I from Phan-Thien, Bay and
+#    the micro fit of Table 3; Fig. 8: ARD-RSC with Table 4), r = 22.16, 300 s.
+# 2. fit: FT, RSC and ARD-RSC to the bundled SPH data (Meyer et al. 2020, 10 vol-%).
+# 3. OpenFOAM: the cuboid shear case with the fitted ARD-RSC, run with the plugin, and the
+#    Rust/OpenFOAM cross-check (paper Sect. 3.3.1 and Fig. 8).
+set -euo pipefail
+REPO_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$REPO_DIR"
+OUT="${1:-demo-output}"
+mkdir -p "$OUT"/solve "$OUT"/fit
+
+echo "== setup: OpenFOAM v1912 + plugin, foamfit (release)"
+bash scripts/build-plugin.sh
+cargo build --release --quiet
+FF="$REPO_DIR/target/release/foamfit"
+
+echo "== 1. solve: paper Fig. 7 and Fig. 8 cases (r = 22.16, phi = 0.1, simple shear L21 = 1/s)"
+COMMON=(--aspect-ratio 22.16 --equivalent zhang --volume-fraction 0.1 --shear-rate 1 --t-end 300)
+for ci in pt bay 0.0010; do
+    "$FF" solve --model ft --ci "$ci" "${COMMON[@]}" \
+        --out "$OUT/solve/ft-ci-$ci.csv" --plot "$OUT/solve/ft-ci-$ci.png"
+done
+"$FF" solve --model ard-rsc --kappa 0.5275 --b 8.2314e-4,2.6519e-12,0.0099,6.5115e-15,2.3331e-14 \
+    "${COMMON[@]}" --out "$OUT/solve/ard-rsc-table4.csv" --plot "$OUT/solve/ard-rsc-table4.png"
+
+echo "== 2. fit: FT, RSC, ARD-RSC to the bundled SPH data (volfrac10, 5 realizations)"
+DATA=(data/sph/meyer2020/volfrac10/*/A.csv)
+for model in ft rsc ard-rsc; do
+    "$FF" fit --model "$model" --aspect-ratio 4.431135 --volume-fraction 0.1 "${DATA[@]}" \
+        --out "$OUT/fit/$model.toml" --plot "$OUT/fit/$model.png" --seed 1
+done
+
+if "$FF" prepare --help >/dev/null 2>&1; then
+    echo "== 3. OpenFOAM cuboid shear case with the fitted ARD-RSC, and the cross-check"
+    "$FF" prepare cuboid --params "$OUT/fit/ard-rsc.toml" --out "$OUT/cuboid" --end-time 150 --force
+    "$FF" run "$OUT/cuboid"
+    "$FF" crosscheck "$OUT/cuboid" --plot "$OUT/cuboid/crosscheck.png"
+fi
+
+echo "== done: results in $OUT/"
