@@ -188,7 +188,7 @@ pub fn project_onto_physical(a: &SymTensor) -> Option<SymTensor> {
     let e = symmetric_eigen(a);
     let clipped = e.values.map(|l| l.max(0.0));
     let s: f64 = clipped.iter().sum();
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return None;
     }
     let mut r = [0.0; 6];
@@ -651,7 +651,7 @@ fn dopri5(
             last_rejected = false;
         } else {
             mon.report.rejected_steps += 1;
-            h /= (fac11 / 0.9).min(10.0).max(1.0);
+            h /= (fac11 / 0.9).clamp(1.0, 10.0);
             last_rejected = true;
         }
     }
@@ -664,7 +664,7 @@ fn dopri5(
 /// Output times `0, dt, 2 dt, ..., t_end` (always including `t_end`).
 pub fn output_grid(t_end: f64, interval: f64) -> Vec<f64> {
     let mut v = Vec::new();
-    if !(interval > 0.0) || !(t_end > 0.0) {
+    if interval.is_nan() || interval <= 0.0 || t_end.is_nan() || t_end <= 0.0 {
         v.push(0.0);
         if t_end > 0.0 {
             v.push(t_end);

@@ -12,6 +12,10 @@
 //! * [`plot`]: PNG/SVG plots with an embedded font;
 //! * [`openfoam`]: OpenFOAM file I/O and case building.
 
+// Index loops mirror the index notation of the equations (A_ijkl D_kl); iterator chains
+// would hide it.
+#![allow(clippy::needless_range_loop)]
+
 pub mod closure;
 pub mod fit;
 pub mod fsutil;

@@ -99,7 +99,11 @@ fn utility() -> Option<PathBuf> {
                 String::from_utf8_lossy(&out.stdout),
                 String::from_utf8_lossy(&out.stderr)
             );
-            assert!(exe.is_file(), "{} missing after build-plugin.sh", exe.display());
+            assert!(
+                exe.is_file(),
+                "{} missing after build-plugin.sh",
+                exe.display()
+            );
             Some(exe)
         })
         .clone()
@@ -144,7 +148,12 @@ impl Point {
             self.ci,
             self.kappa
         );
-        for v in self.b.iter().chain(self.a.0.iter()).chain(self.l.iter().flatten()) {
+        for v in self
+            .b
+            .iter()
+            .chain(self.a.0.iter())
+            .chain(self.l.iter().flatten())
+        {
             write!(s, " {v:e}").unwrap();
         }
         s
@@ -262,7 +271,7 @@ fn points() -> Vec<Point> {
     ];
     let flows = [
         [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]], // simple shear u2 = x1
-        [[0.0; 3]; 3],                                      // no flow
+        [[0.0; 3]; 3],                                       // no flow
         [[1.0, 0.0, 0.0], [0.0, -0.5, 0.0], [0.0, 0.0, -0.5]], // uniaxial elongation
         [[0.0, -2.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]], // rigid rotation
         [[0.3, 1.2, -0.4], [0.1, -0.5, 0.8], [0.7, 0.2, 0.2]], // general
@@ -357,7 +366,11 @@ impl Stats {
     fn add(&mut self, index: usize, cpp: &[f64; 6], rust: &SymTensor) {
         let r = rel_diff(cpp, rust);
         self.n += 1;
-        if cpp.iter().zip(rust.0.iter()).all(|(c, r)| c.to_bits() == r.to_bits() || c == r) {
+        if cpp
+            .iter()
+            .zip(rust.0.iter())
+            .all(|(c, r)| c.to_bits() == r.to_bits() || c == r)
+        {
             self.identical += 1;
         }
         if r > self.max_rel || self.worst.is_none() {
@@ -432,7 +445,10 @@ fn plugin_utility_rejects_malformed_input() {
     let dir = tempfile::tempdir().unwrap();
     for (name, line) in [
         ("short", "FT 10 0.01 1 0 0 0 0 0 1 0 0 0 0 0"),
-        ("nan-word", "FT 10 0.01 1 0 0 0 0 0 1 0 0 0 0 x 0 0 0 1 0 0 0 0 0"),
+        (
+            "nan-word",
+            "FT 10 0.01 1 0 0 0 0 0 1 0 0 0 0 x 0 0 0 1 0 0 0 0 0",
+        ),
     ] {
         let input = dir.path().join(format!("{name}.txt"));
         std::fs::write(&input, format!("{line}\n")).unwrap();
@@ -443,6 +459,9 @@ fn plugin_utility_rejects_malformed_input() {
             .unwrap();
         assert!(!out.status.success(), "{name}: accepted a malformed line");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("line 1"), "{name}: error should name the line: {err}");
+        assert!(
+            err.contains("line 1"),
+            "{name}: error should name the line: {err}"
+        );
     }
 }
