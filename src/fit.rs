@@ -1431,4 +1431,44 @@ mod tests {
             .collect();
         assert!(z.iter().all(|v| (0.0..=1.0).contains(v)), "{z:?}");
     }
+
+    #[test]
+    fn psd_by_minors_agrees_with_the_eigenvalues() {
+        let mut seed = 17u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let c = SymTensor([rnd(), rnd(), rnd(), rnd(), rnd(), rnd()]);
+            let lmin = c.min_eigenvalue();
+            if lmin.abs() > 1e-9 {
+                assert_eq!(psd_by_minors(&c, 0.0), lmin >= 0.0, "{c:?} {lmin}");
+            }
+        }
+        // Singular PSD (rank 1) passes with the tolerance.
+        assert!(psd_by_minors(&SymTensor::aligned([1.0, 2.0, 0.5]), 1e-12));
+    }
+
+    #[test]
+    fn targets_start_at_zero_with_a_physical_a0() {
+        let s = MicroSeries {
+            path: PathBuf::from("late.csv"),
+            sha256: String::new(),
+            layout: crate::micro::Layout::Sym6,
+            times: vec![10.0, 10.5, 11.0],
+            states: vec![
+                SymTensor([1.0005, 0.0, 0.0, -0.0002, 0.0, 0.0]),
+                SymTensor([0.9, 0.1, 0.0, 0.1, 0.0, 0.0]),
+                SymTensor([0.8, 0.1, 0.0, 0.2, 0.0, 0.0]),
+            ],
+        };
+        let t = Target::from_series(&s).unwrap();
+        assert_eq!(t.times, vec![0.0, 0.5, 1.0]);
+        assert_eq!(t.t0, 10.0);
+        assert!(crate::simulation::check_orientation_tensor(&t.a0).is_ok());
+        assert!((t.a0.0[0] - 1.0).abs() < 1e-12);
+    }
 }
