@@ -71,6 +71,8 @@ pub const PENALTY: f64 = 10.0;
 pub const C_PSD_TOL: f64 = 1e-12;
 /// Relative MSE6 rise (for a +-10 % move) under which a parameter is "not determined".
 pub const UNDETERMINED_RISE: f64 = 1e-3;
+/// Relative MSE6 rise under which a parameter is only "weakly determined".
+pub const WEAK_RISE: f64 = 1e-2;
 /// Repairs of a point whose ARD diffusion tensor is not PSD (see
 /// [`Objective::evaluate_repaired`]).
 pub const REPAIR_ITERATIONS: usize = 3;
@@ -1068,6 +1070,18 @@ impl Sensitivity {
     /// when neither move is valid.
     pub fn determined(&self) -> Option<bool> {
         self.max_rise().map(|r| r >= UNDETERMINED_RISE)
+    }
+
+    /// A verdict for tables: `yes` (a 10 % move raises MSE6 by at least [`WEAK_RISE`]),
+    /// `weak` (at least [`UNDETERMINED_RISE`]), `NO` (less: the data do not determine it),
+    /// `n/a` (neither move is valid: both sides are constrained).
+    pub fn verdict(&self) -> &'static str {
+        match self.max_rise() {
+            Some(r) if r >= WEAK_RISE => "yes",
+            Some(r) if r >= UNDETERMINED_RISE => "weak",
+            Some(_) => "NO (MSE6 flat)",
+            None => "n/a",
+        }
     }
 }
 

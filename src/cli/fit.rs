@@ -163,11 +163,7 @@ fn table(res: &FitResult, ens: &Ensemble) -> String {
             ),
             None => ("-".into(), "-".into()),
         };
-        let det = match p.sensitivity.determined() {
-            Some(true) => "yes",
-            Some(false) => "NO (MSE6 flat)",
-            None => "n/a",
-        };
+        let det = p.sensitivity.verdict();
         s.push_str(&format!(
             "{:<7} {:>12.4e} {:>27} {:>9} {:>11} {:>11}  {}\n",
             p.name,
@@ -373,6 +369,7 @@ fn record(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> 
         if let Some(d) = p.sensitivity.determined() {
             e.insert("determined".into(), Value::Boolean(d));
         }
+        e.insert("verdict".into(), s(p.sensitivity.verdict()));
         params.insert(p.name.into(), Value::Table(e));
     }
     t.insert("parameters".into(), Value::Table(params));
