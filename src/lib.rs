@@ -17,6 +17,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod closure;
+pub mod compare;
 pub mod fit;
 pub mod fsutil;
 pub mod integrate;

@@ -1,0 +1,1268 @@
+//! Validation against CT scans (paper Sect. 4.3, Figs. 9 to 12): through-thickness `A11`
+//! and `A22` of an OpenFOAM case at a CT position, the mean squared error against a CT
+//! profile, and profiles along the flow path.
+//!
+//! # CT profiles
+//! A CSV file with a header; columns (any order, names case-insensitive) `z` (mm from the
+//! sprue-side surface), `A11`, `A22`, and optionally the scatter over scans `A11_min`,
+//! `A11_max`, `A22_min`, `A22_max` (each `_min` with its `_max`). Blank lines and lines
+//! starting with `#` are skipped. Every row is checked (column count, finite numbers,
+//! `z >= 0` strictly increasing, `0 <= A11, A22 <= 1`, `A11 + A22 <= 1`,
+//! `min <= value <= max`); an error names the file and the line ([`read_ct_csv`]).
+//!
+//! # Simulation side
+//! `A` (a `volSymmTensorField`) and the cell centres `C` are read with the native field
+//! parser ([`crate::openfoam`]), serial or decomposed (reconstructed through
+//! `cellProcAddressing`), at the latest or a chosen time ([`TimeSel`]). When no `C` field
+//! exists, `postProcess -func writeCellCentres` is run ([`read_centres`]).
+//!
+//! Meshes are in metres (OpenFOAM's convention after `convertToMeters`); positions and `z`
+//! here are in mm ([`MeshUnit`] converts).
+//!
+//! The column at `(x1, x2)` ([`extract_column`]): the cell whose centre is horizontally
+//! nearest to the vertical line, and every cell whose centre lies within half a
+//! horizontal cell size of that centre's `(x1, x2)`, sorted by `x3`. `z` is measured from
+//! the sprue-side surface: an explicit `x3` of that surface, or, by default, half a cell
+//! beyond the outermost centre on the sprue side (exact for a uniform spacing over the
+//! thickness, as in the paper's eleven layers).
+//!
+//! The simulation is brought to the CT `z`'s ([`sample_column`]) as the paper does, at the
+//! cell centres: when every CT `z` coincides with a cell-centre `z` (within
+//! [`SAME_Z_TOL`] of the smallest spacing) those cells are used directly; otherwise the
+//! values are interpolated linearly in `z` between the neighbouring centres, and held
+//! constant beyond the outermost centres (counted as "clamped").
+//!
+//! The MSE ([`mse`]) is the mean over the CT points of the squared difference, for `A11`
+//! and `A22` separately; the paper's Fig. 11 also ranks by their sum.
+
+use crate::fsutil::write_atomic;
+use crate::openfoam::{self, FoamError};
+use rand::{Rng, SeedableRng};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Default position of CT1 `(x1, x2)` in mm (paper Fig. 1; sprue centre at the origin).
+pub const CT1_MM: [f64; 2] = [138.0, 0.0];
+/// Default position of CT2 `(x1, x2)` in mm.
+pub const CT2_MM: [f64; 2] = [216.0, 0.0];
+/// The scene metadata a case may carry, relative to the case directory.
+pub const SCENE_FILE: &str = "constant/foamfitScene.toml";
+/// A CT `z` counts as a cell-centre `z` within this fraction of the smallest spacing of
+/// the column's centres.
+pub const SAME_Z_TOL: f64 = 0.02;
+/// Tolerance of the CT row checks (`0 <= A <= 1`, `A11 + A22 <= 1`, `min <= A <= max`).
+pub const CT_TOL: f64 = 1e-6;
+
+/// Errors of this module. Row errors carry the 1-based line number.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    #[error("{}: cannot read: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: no header line; expected a header with the columns z,A11,A22 (optionally A11_min,A11_max,A22_min,A22_max)", .path.display())]
+    Empty { path: PathBuf },
+    #[error("{}:{line}: {message}", .path.display())]
+    Row {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    #[error(transparent)]
+    Foam(#[from] FoamError),
+    #[error("{}: {message}", .case.display())]
+    Case { case: PathBuf, message: String },
+    #[error("{}: {message}", .path.display())]
+    Scene { path: PathBuf, message: String },
+    #[error("{0}")]
+    Input(String),
+}
+
+fn row_err(path: &Path, line: usize, message: impl Into<String>) -> CompareError {
+    CompareError::Row {
+        path: path.to_path_buf(),
+        line,
+        message: message.into(),
+    }
+}
+
+fn case_err(case: &Path, message: impl Into<String>) -> CompareError {
+    CompareError::Case {
+        case: case.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// CT profiles
+// ---------------------------------------------------------------------------------------
+
+/// A measured (or synthetic) through-thickness profile at one CT position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CtProfile {
+    /// The file it was read from (empty for generated profiles).
+    pub source: PathBuf,
+    /// Distance from the sprue-side surface in mm, strictly increasing.
+    pub z_mm: Vec<f64>,
+    /// Mean `A11` per `z`.
+    pub a11: Vec<f64>,
+    /// Mean `A22` per `z`.
+    pub a22: Vec<f64>,
+    /// `A11` min/max over the scans, if given.
+    pub a11_band: Option<(Vec<f64>, Vec<f64>)>,
+    /// `A22` min/max over the scans, if given.
+    pub a22_band: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl CtProfile {
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.z_mm.len()
+    }
+
+    /// Whether there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.z_mm.is_empty()
+    }
+}
+
+const COLS: [&str; 7] = [
+    "z", "a11", "a22", "a11_min", "a11_max", "a22_min", "a22_max",
+];
+
+/// Reads and validates a CT profile CSV (see the module documentation).
+pub fn read_ct_csv(path: &Path) -> Result<CtProfile, CompareError> {
+    let bytes = std::fs::read(path).map_err(|source| CompareError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let text =
+        String::from_utf8(bytes).map_err(|e| row_err(path, 1, format!("not UTF-8 text ({e})")))?;
+    parse_ct_csv(path, &text)
+}
+
+/// [`read_ct_csv`] on text already in memory; `path` names it in errors.
+pub fn parse_ct_csv(path: &Path, text: &str) -> Result<CtProfile, CompareError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (hline, header) = lines.next().ok_or_else(|| CompareError::Empty {
+        path: path.to_path_buf(),
+    })?;
+    // index of each known column in the file
+    let mut idx: [Option<usize>; 7] = [None; 7];
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    for (i, name) in names.iter().enumerate() {
+        let lower = name.to_ascii_lowercase();
+        let Some(k) = COLS.iter().position(|c| *c == lower) else {
+            if name.parse::<f64>().is_ok() {
+                return Err(row_err(
+                    path,
+                    hline,
+                    "expected a header line (z,A11,A22,...), found numbers",
+                ));
+            }
+            return Err(row_err(
+                path,
+                hline,
+                format!(
+                    "unknown column '{name}' (known: z, A11, A22, A11_min, A11_max, A22_min, A22_max)"
+                ),
+            ));
+        };
+        if idx[k].is_some() {
+            return Err(row_err(path, hline, format!("column '{name}' given twice")));
+        }
+        idx[k] = Some(i);
+    }
+    for (k, need) in ["z", "A11", "A22"].iter().enumerate() {
+        if idx[k].is_none() {
+            return Err(row_err(
+                path,
+                hline,
+                format!("missing column '{need}' (required: z, A11, A22)"),
+            ));
+        }
+    }
+    for (lo, hi, name) in [(3, 4, "A11"), (5, 6, "A22")] {
+        if idx[lo].is_some() != idx[hi].is_some() {
+            return Err(row_err(
+                path,
+                hline,
+                format!("{name}_min and {name}_max must be given together"),
+            ));
+        }
+    }
+    let ncols = names.len();
+    let mut cols: [Vec<f64>; 7] = Default::default();
+    let mut prev_z: Option<f64> = None;
+    for (line, row) in lines {
+        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+        if fields.len() != ncols {
+            return Err(row_err(
+                path,
+                line,
+                format!("{} columns, the header has {ncols}", fields.len()),
+            ));
+        }
+        let mut v = [f64::NAN; 7];
+        for k in 0..7 {
+            let Some(i) = idx[k] else { continue };
+            let s = fields[i];
+            let x = s
+                .parse::<f64>()
+                .map_err(|_| row_err(path, line, format!("{}: '{s}' is not a number", names[i])))?;
+            if !x.is_finite() {
+                return Err(row_err(path, line, format!("{}: not finite", names[i])));
+            }
+            v[k] = x;
+        }
+        let z = v[0];
+        if z < 0.0 {
+            return Err(row_err(
+                path,
+                line,
+                format!("z = {z} mm is negative (z is the distance from the sprue-side surface)"),
+            ));
+        }
+        if let Some(p) = prev_z {
+            if z <= p {
+                return Err(row_err(
+                    path,
+                    line,
+                    format!("z = {z} mm does not increase (previous row {p} mm)"),
+                ));
+            }
+        }
+        prev_z = Some(z);
+        for k in 1..7 {
+            if idx[k].is_some() && !(-CT_TOL..=1.0 + CT_TOL).contains(&v[k]) {
+                return Err(row_err(
+                    path,
+                    line,
+                    format!(
+                        "{} = {} is outside [0, 1] (a diagonal component of an orientation tensor)",
+                        names[idx[k].unwrap_or(0)],
+                        v[k]
+                    ),
+                ));
+            }
+        }
+        if v[1] + v[2] > 1.0 + CT_TOL {
+            return Err(row_err(
+                path,
+                line,
+                format!(
+                    "A11 + A22 = {} exceeds 1 (the trace of A is 1)",
+                    v[1] + v[2]
+                ),
+            ));
+        }
+        for (val, lo, hi, name) in [(1, 3, 4, "A11"), (2, 5, 6, "A22")] {
+            if idx[lo].is_some() && !(v[lo] - CT_TOL <= v[val] && v[val] <= v[hi] + CT_TOL) {
+                return Err(row_err(
+                    path,
+                    line,
+                    format!(
+                        "{name} = {} is not within {name}_min = {} .. {name}_max = {}",
+                        v[val], v[lo], v[hi]
+                    ),
+                ));
+            }
+        }
+        for k in 0..7 {
+            if idx[k].is_some() {
+                cols[k].push(v[k]);
+            }
+        }
+    }
+    if cols[0].is_empty() {
+        return Err(row_err(path, hline, "no data rows after the header"));
+    }
+    let [z, a11, a22, a11lo, a11hi, a22lo, a22hi] = cols;
+    let band = |lo: Vec<f64>, hi: Vec<f64>| (!lo.is_empty()).then_some((lo, hi));
+    Ok(CtProfile {
+        source: path.to_path_buf(),
+        z_mm: z,
+        a11,
+        a22,
+        a11_band: band(a11lo, a11hi),
+        a22_band: band(a22lo, a22hi),
+    })
+}
+
+/// Renders a CT profile as CSV; `comment` lines (if any) are written first, each
+/// prefixed with `# `.
+pub fn ct_csv_string(ct: &CtProfile, comment: &str) -> String {
+    let mut s = String::new();
+    for line in comment.lines() {
+        let _ = writeln!(s, "# {line}");
+    }
+    s.push_str("z,A11,A22");
+    if ct.a11_band.is_some() {
+        s.push_str(",A11_min,A11_max");
+    }
+    if ct.a22_band.is_some() {
+        s.push_str(",A22_min,A22_max");
+    }
+    s.push('\n');
+    for i in 0..ct.len() {
+        let _ = write!(s, "{:.4},{:.4},{:.4}", ct.z_mm[i], ct.a11[i], ct.a22[i]);
+        for (lo, hi) in [&ct.a11_band, &ct.a22_band].into_iter().flatten() {
+            let _ = write!(s, ",{:.4},{:.4}", lo[i], hi[i]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Writes [`ct_csv_string`] atomically.
+pub fn write_ct_csv(path: &Path, ct: &CtProfile, comment: &str) -> Result<(), CompareError> {
+    write_atomic(path, ct_csv_string(ct, comment).as_bytes()).map_err(|source| CompareError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Positions, units, scene metadata
+// ---------------------------------------------------------------------------------------
+
+/// Which `x3` face of the plate is the sprue-side surface (`z = 0`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SprueSide {
+    /// The face at the smallest `x3`.
+    #[default]
+    Min,
+    /// The face at the largest `x3`.
+    Max,
+}
+
+impl std::str::FromStr for SprueSide {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "min" => Ok(SprueSide::Min),
+            "max" => Ok(SprueSide::Max),
+            _ => Err(format!("sprue side '{s}': expected min or max")),
+        }
+    }
+}
+
+impl std::fmt::Display for SprueSide {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SprueSide::Min => "min",
+            SprueSide::Max => "max",
+        })
+    }
+}
+
+/// Length unit of the mesh coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MeshUnit {
+    /// Metres (OpenFOAM's convention).
+    #[default]
+    M,
+    /// Millimetres (a mesh written without `convertToMeters`).
+    Mm,
+}
+
+impl MeshUnit {
+    /// Millimetres per mesh unit.
+    pub fn to_mm(self) -> f64 {
+        match self {
+            MeshUnit::M => 1000.0,
+            MeshUnit::Mm => 1.0,
+        }
+    }
+}
+
+impl std::str::FromStr for MeshUnit {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "m" => Ok(MeshUnit::M),
+            "mm" => Ok(MeshUnit::Mm),
+            _ => Err(format!("mesh unit '{s}': expected m or mm")),
+        }
+    }
+}
+
+/// A CT position: a name (`CT1`, `CT2`) or explicit coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Position {
+    /// CT1 (default [`CT1_MM`], or the scene's `ct1_mm`).
+    Ct1,
+    /// CT2 (default [`CT2_MM`], or the scene's `ct2_mm`).
+    Ct2,
+    /// `(x1, x2)` in mm.
+    At([f64; 2]),
+}
+
+impl std::str::FromStr for Position {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let t = s.trim();
+        match t.to_ascii_lowercase().as_str() {
+            "ct1" => return Ok(Position::Ct1),
+            "ct2" => return Ok(Position::Ct2),
+            _ => {}
+        }
+        let parts: Vec<&str> = t.split(',').map(str::trim).collect();
+        if parts.len() != 2 {
+            return Err(format!(
+                "position '{s}': expected CT1, CT2 or 'x1,x2' in mm"
+            ));
+        }
+        let mut xy = [0.0; 2];
+        for (k, p) in parts.iter().enumerate() {
+            xy[k] = p
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("position '{s}': '{p}' is not a finite number"))?;
+        }
+        Ok(Position::At(xy))
+    }
+}
+
+impl Position {
+    /// A short name: `CT1`, `CT2` or `x1=..,x2=..`.
+    pub fn name(&self) -> String {
+        match self {
+            Position::Ct1 => "CT1".into(),
+            Position::Ct2 => "CT2".into(),
+            Position::At([a, b]) => format!("x1={a},x2={b}"),
+        }
+    }
+
+    /// `(x1, x2)` in mm, the scene's positions overriding the defaults.
+    pub fn resolve(&self, scene: &Scene) -> [f64; 2] {
+        match self {
+            Position::Ct1 => scene.ct1_mm.unwrap_or(CT1_MM),
+            Position::Ct2 => scene.ct2_mm.unwrap_or(CT2_MM),
+            Position::At(xy) => *xy,
+        }
+    }
+}
+
+/// Scene metadata a case may carry in [`SCENE_FILE`]. Every key is optional; they are
+/// looked up at the top level of the TOML file and in its first-level tables:
+/// `ct1_mm = [x1, x2]`, `ct2_mm = [x1, x2]`, `sprue_side = "min" | "max"`,
+/// `sprue_surface_x3_mm = x3` (mm, the `x3` of the sprue-side surface).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scene {
+    pub ct1_mm: Option<[f64; 2]>,
+    pub ct2_mm: Option<[f64; 2]>,
+    pub sprue_side: Option<SprueSide>,
+    pub sprue_surface_x3_mm: Option<f64>,
+}
+
+/// Reads `case/constant/foamfitScene.toml`; the default (all `None`) when it is absent.
+pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
+    let path = case.join(SCENE_FILE);
+    if !path.exists() {
+        return Ok(Scene::default());
+    }
+    let text = std::fs::read_to_string(&path).map_err(|source| CompareError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    let bad = |message: String| CompareError::Scene {
+        path: path.clone(),
+        message,
+    };
+    let root: toml::Table = text.parse().map_err(|e| bad(format!("not TOML: {e}")))?;
+    let find = |key: &str| -> Option<&toml::Value> {
+        root.get(key).or_else(|| {
+            root.values()
+                .filter_map(|v| v.as_table())
+                .find_map(|t| t.get(key))
+        })
+    };
+    let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+    let pair = |key: &str| -> Result<Option<[f64; 2]>, CompareError> {
+        let Some(v) = find(key) else { return Ok(None) };
+        let arr = v
+            .as_array()
+            .filter(|a| a.len() == 2)
+            .ok_or_else(|| bad(format!("{key}: expected [x1, x2] in mm")))?;
+        let mut out = [0.0; 2];
+        for (k, x) in arr.iter().enumerate() {
+            out[k] = num(x)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad(format!("{key}: expected [x1, x2] in mm")))?;
+        }
+        Ok(Some(out))
+    };
+    let sprue_side = match find("sprue_side") {
+        None => None,
+        Some(v) => Some(
+            v.as_str()
+                .ok_or_else(|| bad("sprue_side: expected \"min\" or \"max\"".into()))?
+                .parse::<SprueSide>()
+                .map_err(bad)?,
+        ),
+    };
+    let sprue_surface_x3_mm = match find("sprue_surface_x3_mm") {
+        None => None,
+        Some(v) => Some(
+            num(v)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| bad("sprue_surface_x3_mm: expected a number (mm)".into()))?,
+        ),
+    };
+    Ok(Scene {
+        ct1_mm: pair("ct1_mm")?,
+        ct2_mm: pair("ct2_mm")?,
+        sprue_side,
+        sprue_surface_x3_mm,
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Reading the case
+// ---------------------------------------------------------------------------------------
+
+/// Which time directory to read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeSel {
+    /// The latest time that holds the field.
+    Latest,
+    /// The time directory whose value is this (relative tolerance 1e-9).
+    At(f64),
+}
+
+impl std::str::FromStr for TimeSel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let t = s.trim();
+        if t.eq_ignore_ascii_case("latest") {
+            return Ok(TimeSel::Latest);
+        }
+        t.parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .map(TimeSel::At)
+            .ok_or_else(|| format!("time '{s}': expected 'latest' or a number"))
+    }
+}
+
+fn has_file(dir: &Path, name: &str) -> bool {
+    let p = dir.join(name);
+    p.exists() || dir.join(format!("{name}.gz")).exists()
+}
+
+/// The time directories of `case` and of its `processor0` (decomposed cases): each as
+/// (value, name, holds `field` serially, holds `field` in processor0).
+fn candidate_times(case: &Path, field: &str) -> Result<Vec<(f64, String)>, CompareError> {
+    if !case.is_dir() {
+        return Err(case_err(case, "not a directory"));
+    }
+    let mut out: Vec<(f64, String)> = Vec::new();
+    let mut push = |dirs: Vec<(f64, PathBuf)>| {
+        for (t, p) in dirs {
+            let Some(name) = p.file_name().and_then(|n| n.to_str()) else {
+                continue;
+            };
+            if has_file(&p, field) && !out.iter().any(|(_, n)| n == name) {
+                out.push((t, name.to_string()));
+            }
+        }
+    };
+    push(openfoam::time_dirs(case)?);
+    if let Some(p0) = openfoam::processor_dirs(case)?.first() {
+        push(openfoam::time_dirs(p0)?);
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(out)
+}
+
+/// The name of the time directory selected by `sel` that holds `field` (serial or
+/// decomposed).
+pub fn resolve_time(case: &Path, sel: TimeSel, field: &str) -> Result<String, CompareError> {
+    let times = candidate_times(case, field)?;
+    if times.is_empty() {
+        return Err(case_err(
+            case,
+            format!("no time directory holds the field '{field}' (serial or processor*)"),
+        ));
+    }
+    match sel {
+        TimeSel::Latest => Ok(times[times.len() - 1].1.clone()),
+        TimeSel::At(t) => times
+            .iter()
+            .find(|(v, _)| (v - t).abs() <= 1e-9 * t.abs().max(1.0))
+            .map(|(_, n)| n.clone())
+            .ok_or_else(|| {
+                let list: Vec<&str> = times.iter().map(|(_, n)| n.as_str()).collect();
+                case_err(
+                    case,
+                    format!(
+                        "no time {t} holding '{field}' (times with it: {})",
+                        list.join(" ")
+                    ),
+                )
+            }),
+    }
+}
+
+/// Where the cell centres came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CentreSource {
+    /// A `C` field of the case at this time directory.
+    Field(String),
+    /// Written now by `postProcess -func writeCellCentres` at this time directory.
+    PostProcess(String),
+}
+
+/// Reads the cell centres (mesh units) of `case`: the `C` field at `time` if there is one,
+/// else one at any other time (the mesh is assumed static), serial or decomposed; else,
+/// if `run_postprocess`, runs `postProcess -func writeCellCentres -time T` on the serial
+/// case (with `WM_PROJECT_DIR=/usr/share/openfoam` unless set) for `T` = `time` or, for a
+/// decomposed case without serial times, the first serial time directory.
+pub fn read_centres(
+    case: &Path,
+    time: &str,
+    run_postprocess: bool,
+) -> Result<(Vec<[f64; 3]>, CentreSource), CompareError> {
+    let read = |t: &str| -> Result<Vec<[f64; 3]>, CompareError> {
+        let f = openfoam::read_case_field(case, t, "C")?;
+        Ok(f.rows::<3>(None)?)
+    };
+    let serial_has = has_file(&case.join(time), "C");
+    let proc_has = openfoam::processor_dirs(case)?
+        .first()
+        .is_some_and(|p| has_file(&p.join(time), "C"));
+    if serial_has || proc_has {
+        return Ok((read(time)?, CentreSource::Field(time.to_string())));
+    }
+    if let Some((_, other)) = candidate_times(case, "C")?.into_iter().next() {
+        return Ok((read(&other)?, CentreSource::Field(other)));
+    }
+    if !run_postprocess {
+        return Err(case_err(
+            case,
+            "no cell centres (C field); run 'postProcess -func writeCellCentres' or allow foamfit to run it",
+        ));
+    }
+    let serial_times = openfoam::time_dirs(case)?;
+    let t = if case.join(time).is_dir() {
+        time.to_string()
+    } else if let Some(name) = serial_times
+        .first()
+        .and_then(|(_, p)| p.file_name().and_then(|n| n.to_str()).map(String::from))
+    {
+        name
+    } else {
+        return Err(case_err(
+            case,
+            "no C field and no serial time directory to run 'postProcess -func writeCellCentres' on",
+        ));
+    };
+    run_write_cell_centres(case, &t)?;
+    Ok((read(&t)?, CentreSource::PostProcess(t)))
+}
+
+/// Runs `postProcess -case CASE -func writeCellCentres -time T`.
+pub fn run_write_cell_centres(case: &Path, time: &str) -> Result<(), CompareError> {
+    let mut cmd = Command::new("postProcess");
+    cmd.arg("-case")
+        .arg(case)
+        .args(["-func", "writeCellCentres", "-time", time]);
+    if std::env::var_os("WM_PROJECT_DIR").is_none() {
+        cmd.env("WM_PROJECT_DIR", "/usr/share/openfoam");
+    }
+    let out = cmd.output().map_err(|e| {
+        case_err(
+            case,
+            format!("cannot run postProcess (OpenFOAM not installed?): {e}"),
+        )
+    })?;
+    if !out.status.success() {
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        let tail: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+        let tail = tail[tail.len().saturating_sub(3)..].join(" | ");
+        return Err(case_err(
+            case,
+            format!("postProcess -func writeCellCentres failed: {tail}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Reads the orientation field `name` at `time` (serial or decomposed) for `n_cells`
+/// cells, as `[xx, xy, xz, yy, yz, zz]` rows.
+pub fn read_orientation(
+    case: &Path,
+    time: &str,
+    name: &str,
+    n_cells: usize,
+) -> Result<Vec<[f64; 6]>, CompareError> {
+    let f = openfoam::read_case_field(case, time, name)?;
+    let rows = f.rows::<6>(Some(n_cells))?;
+    if rows.len() != n_cells {
+        return Err(FoamError::LengthMismatch {
+            path: f.source.clone(),
+            loc: f.internal_loc,
+            entry: "internalField".into(),
+            what: "cells (the C field's)".into(),
+            expected: n_cells,
+            found: rows.len(),
+        }
+        .into());
+    }
+    Ok(rows)
+}
+
+/// A case read for comparison: centres (mm) and `A` at one time.
+#[derive(Debug, Clone)]
+pub struct CaseData {
+    pub case: PathBuf,
+    /// The time directory read.
+    pub time: String,
+    /// Cell centres in mm.
+    pub centres_mm: Vec<[f64; 3]>,
+    /// `A` per cell.
+    pub a: Vec<[f64; 6]>,
+    pub centres_from: CentreSource,
+    pub scene: Scene,
+}
+
+/// Reads the scene metadata, `A` at the selected time and the cell centres of `case`.
+pub fn read_case(
+    case: &Path,
+    time: TimeSel,
+    unit: MeshUnit,
+    run_postprocess: bool,
+) -> Result<CaseData, CompareError> {
+    let scene = read_scene(case)?;
+    let t = resolve_time(case, time, "A")?;
+    let (centres, from) = read_centres(case, &t, run_postprocess)?;
+    let a = read_orientation(case, &t, "A", centres.len())?;
+    let s = unit.to_mm();
+    let centres_mm = centres
+        .iter()
+        .map(|c| [c[0] * s, c[1] * s, c[2] * s])
+        .collect();
+    Ok(CaseData {
+        case: case.to_path_buf(),
+        time: t,
+        centres_mm,
+        a,
+        centres_from: from,
+        scene,
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Through-thickness column
+// ---------------------------------------------------------------------------------------
+
+/// How the sprue-side surface is located.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    pub side: SprueSide,
+    /// The surface's `x3` in mm; `None`: half a cell beyond the outermost centre.
+    pub x3_mm: Option<f64>,
+}
+
+/// The cells of one through-thickness column, ordered by `z`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    /// The requested position (mm).
+    pub at_mm: [f64; 2],
+    /// The column's `(x1, x2)` (the nearest centre's), mm.
+    pub centre_mm: [f64; 2],
+    /// The horizontal cell size used for the selection, mm (infinite for a single column).
+    pub cell_size_mm: f64,
+    /// The sprue-side surface's `x3`, mm.
+    pub surface_x3_mm: f64,
+    /// Cell indices.
+    pub cells: Vec<usize>,
+    /// `x3` of the cells, mm.
+    pub x3_mm: Vec<f64>,
+    /// Distance from the sprue-side surface, mm, increasing.
+    pub z_mm: Vec<f64>,
+    /// `A` of the cells.
+    pub a: Vec<[f64; 6]>,
+}
+
+impl Column {
+    /// `A11` per cell.
+    pub fn a11(&self) -> Vec<f64> {
+        self.a.iter().map(|a| a[0]).collect()
+    }
+    /// `A22` per cell.
+    pub fn a22(&self) -> Vec<f64> {
+        self.a.iter().map(|a| a[3]).collect()
+    }
+}
+
+fn hdist(c: &[f64; 3], p: [f64; 2]) -> f64 {
+    (c[0] - p[0]).hypot(c[1] - p[1])
+}
+
+fn extent(centres: &[[f64; 3]]) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for c in centres {
+        for k in 0..3 {
+            lo[k] = lo[k].min(c[k]);
+            hi[k] = hi[k].max(c[k]);
+        }
+    }
+    (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
+}
+
+/// The through-thickness column at `at_mm = (x1, x2)` (see the module documentation).
+/// `centres_mm` and `a` are per cell. Errors if the position is more than one horizontal
+/// cell size from every centre (outside the mesh), or the column has no cells.
+pub fn extract_column(
+    centres_mm: &[[f64; 3]],
+    a: &[[f64; 6]],
+    at_mm: [f64; 2],
+    surface: Surface,
+) -> Result<Column, CompareError> {
+    let input = |m: String| CompareError::Input(m);
+    if centres_mm.len() != a.len() {
+        return Err(input(format!(
+            "{} cell centres but {} values of A",
+            centres_mm.len(),
+            a.len()
+        )));
+    }
+    let finite = |c: &[f64; 3]| c.iter().all(|x| x.is_finite());
+    let (i0, d0) = centres_mm
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| finite(c))
+        .map(|(i, c)| (i, hdist(c, at_mm)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .ok_or_else(|| input("no (finite) cell centres".into()))?;
+    let p0 = [centres_mm[i0][0], centres_mm[i0][1]];
+    let tiny = 1e-9 * extent(centres_mm).max(1e-300);
+    let h = centres_mm
+        .iter()
+        .filter(|c| finite(c))
+        .map(|c| hdist(c, p0))
+        .filter(|&d| d > tiny)
+        .fold(f64::INFINITY, f64::min);
+    if h.is_finite() && d0 > h {
+        return Err(input(format!(
+            "position x1 = {} mm, x2 = {} mm is not on the mesh: the nearest cell centre \
+             is {d0:.3} mm away at ({:.3}, {:.3}) mm (cell size {h:.3} mm; is the mesh in \
+             metres?)",
+            at_mm[0], at_mm[1], p0[0], p0[1]
+        )));
+    }
+    let mut cells: Vec<usize> = centres_mm
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| finite(c) && hdist(c, p0) <= 0.5 * h)
+        .map(|(i, _)| i)
+        .collect();
+    cells.sort_by(|&i, &j| centres_mm[i][2].total_cmp(&centres_mm[j][2]));
+    let x3: Vec<f64> = cells.iter().map(|&i| centres_mm[i][2]).collect();
+    let n = x3.len();
+    let surface_x3 = match surface.x3_mm {
+        Some(s) => s,
+        None => {
+            if n < 2 {
+                return Err(input(format!(
+                    "the column at ({:.3}, {:.3}) mm has {n} cell(s); give the sprue-side \
+                     surface's x3 explicitly",
+                    p0[0], p0[1]
+                )));
+            }
+            match surface.side {
+                SprueSide::Min => x3[0] - 0.5 * (x3[1] - x3[0]),
+                SprueSide::Max => x3[n - 1] + 0.5 * (x3[n - 1] - x3[n - 2]),
+            }
+        }
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    if surface.side == SprueSide::Max {
+        order.reverse();
+    }
+    let z: Vec<f64> = order.iter().map(|&k| (x3[k] - surface_x3).abs()).collect();
+    Ok(Column {
+        at_mm,
+        centre_mm: p0,
+        cell_size_mm: h,
+        surface_x3_mm: surface_x3,
+        cells: order.iter().map(|&k| cells[k]).collect(),
+        x3_mm: order.iter().map(|&k| x3[k]).collect(),
+        z_mm: z,
+        a: order.iter().map(|&k| a[cells[k]]).collect(),
+    })
+}
+
+/// How the simulation was brought to the CT `z`'s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampling {
+    /// Every CT `z` is a cell-centre `z`: values taken directly.
+    CellCentres,
+    /// Linear interpolation in `z`; `clamped` CT points lay beyond the outermost centres
+    /// and took the outermost value.
+    Interpolated { clamped: usize },
+}
+
+impl std::fmt::Display for Sampling {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Sampling::CellCentres => f.write_str("cell-centres"),
+            Sampling::Interpolated { clamped: 0 } => f.write_str("interpolated"),
+            Sampling::Interpolated { clamped } => write!(f, "interpolated({clamped} clamped)"),
+        }
+    }
+}
+
+/// Values of `y` (given at increasing `x`) at `xq`: linear interpolation, constant beyond
+/// the ends. Returns the values and how many queries were beyond the ends.
+pub fn interp_linear(x: &[f64], y: &[f64], xq: &[f64]) -> (Vec<f64>, usize) {
+    let mut clamped = 0;
+    let out = xq
+        .iter()
+        .map(|&q| {
+            if x.is_empty() {
+                return f64::NAN;
+            }
+            let n = x.len();
+            if q <= x[0] {
+                if q < x[0] {
+                    clamped += 1;
+                }
+                return y[0];
+            }
+            if q >= x[n - 1] {
+                if q > x[n - 1] {
+                    clamped += 1;
+                }
+                return y[n - 1];
+            }
+            let k = x.partition_point(|&v| v <= q).clamp(1, n - 1);
+            let (x0, x1) = (x[k - 1], x[k]);
+            let w = if x1 > x0 { (q - x0) / (x1 - x0) } else { 0.0 };
+            y[k - 1] + w * (y[k] - y[k - 1])
+        })
+        .collect();
+    (out, clamped)
+}
+
+/// `A11` and `A22` of the column at the CT `z`'s.
+pub fn sample_column(col: &Column, z_ct: &[f64]) -> (Vec<f64>, Vec<f64>, Sampling) {
+    let spacing = col
+        .z_mm
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let tol = if spacing.is_finite() {
+        SAME_Z_TOL * spacing
+    } else {
+        1e-9
+    };
+    let direct: Option<Vec<usize>> = z_ct
+        .iter()
+        .map(|&z| {
+            col.z_mm
+                .iter()
+                .enumerate()
+                .map(|(k, &zc)| (k, (zc - z).abs()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .filter(|(_, d)| *d <= tol)
+                .map(|(k, _)| k)
+        })
+        .collect();
+    if let Some(ks) = direct {
+        let a11 = ks.iter().map(|&k| col.a[k][0]).collect();
+        let a22 = ks.iter().map(|&k| col.a[k][3]).collect();
+        return (a11, a22, Sampling::CellCentres);
+    }
+    let (a11, c) = interp_linear(&col.z_mm, &col.a11(), z_ct);
+    let (a22, _) = interp_linear(&col.z_mm, &col.a22(), z_ct);
+    (a11, a22, Sampling::Interpolated { clamped: c })
+}
+
+/// Mean squared error `mean((sim - ct)^2)`; NaN for empty or mismatched input.
+pub fn mse(sim: &[f64], ct: &[f64]) -> f64 {
+    if sim.is_empty() || sim.len() != ct.len() {
+        return f64::NAN;
+    }
+    sim.iter()
+        .zip(ct)
+        .map(|(s, c)| (s - c) * (s - c))
+        .sum::<f64>()
+        / sim.len() as f64
+}
+
+/// One case compared with one CT profile.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    pub column: Column,
+    /// Simulated `A11` at the CT `z`'s.
+    pub a11_at_ct: Vec<f64>,
+    /// Simulated `A22` at the CT `z`'s.
+    pub a22_at_ct: Vec<f64>,
+    pub sampling: Sampling,
+    pub mse_a11: f64,
+    pub mse_a22: f64,
+}
+
+impl Comparison {
+    /// `MSE(A11) + MSE(A22)`.
+    pub fn mse_sum(&self) -> f64 {
+        self.mse_a11 + self.mse_a22
+    }
+}
+
+/// Compares a column with a CT profile.
+pub fn compare_column(col: Column, ct: &CtProfile) -> Comparison {
+    let (a11, a22, sampling) = sample_column(&col, &ct.z_mm);
+    let mse_a11 = mse(&a11, &ct.a11);
+    let mse_a22 = mse(&a22, &ct.a22);
+    Comparison {
+        column: col,
+        a11_at_ct: a11,
+        a22_at_ct: a22,
+        sampling,
+        mse_a11,
+        mse_a22,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Along the flow path
+// ---------------------------------------------------------------------------------------
+
+/// Which layer of cells an along-flow profile follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layer {
+    /// The row of cells right under the sprue-side surface (paper Fig. 12a).
+    Surface,
+    /// The cells nearest to the midplane (Fig. 12b).
+    Midplane,
+}
+
+impl std::str::FromStr for Layer {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "surface" => Ok(Layer::Surface),
+            "midplane" => Ok(Layer::Midplane),
+            _ => Err(format!("layer '{s}': expected surface or midplane")),
+        }
+    }
+}
+
+/// `A11`, `A22` along `x1` in one layer of cells at one `x2`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlowProfile {
+    /// The `x2` of the row of cells used, mm.
+    pub x2_mm: f64,
+    pub x1_mm: Vec<f64>,
+    pub x3_mm: Vec<f64>,
+    /// Distance of the cell centre from the sprue-side surface, mm.
+    pub z_mm: Vec<f64>,
+    pub cells: Vec<usize>,
+    pub a11: Vec<f64>,
+    pub a22: Vec<f64>,
+}
+
+/// The along-flow profile at `x2_mm` in `layer`, for `x1` within `x1_range_mm`.
+///
+/// The row: the cells whose `x2` is nearest to `x2_mm` (within half an `x2` cell size).
+/// It is split into columns of equal `x1` (structured in `x3`, as blockMesh plates are);
+/// only columns with the most common number of cells count as plate (the sprue's columns
+/// have more), and their `x3` range bounds the plate. Per column, `surface` takes the
+/// cell nearest the sprue-side surface, `midplane` the one nearest the middle of the
+/// plate's centre range. `z` is measured as in [`extract_column`] with the default
+/// surface (half a cell beyond the outermost centre) unless `surface.x3_mm` is given.
+pub fn along_flow(
+    centres_mm: &[[f64; 3]],
+    a: &[[f64; 6]],
+    x2_mm: f64,
+    layer: Layer,
+    surface: Surface,
+    x1_range_mm: (f64, f64),
+) -> Result<FlowProfile, CompareError> {
+    let input = |m: String| CompareError::Input(m);
+    if centres_mm.len() != a.len() {
+        return Err(input(format!(
+            "{} cell centres but {} values of A",
+            centres_mm.len(),
+            a.len()
+        )));
+    }
+    let ok: Vec<usize> = (0..centres_mm.len())
+        .filter(|&i| centres_mm[i].iter().all(|x| x.is_finite()))
+        .collect();
+    let ext = extent(centres_mm).max(1e-300);
+    let tiny = 1e-6 * ext;
+    let near = ok
+        .iter()
+        .map(|&i| centres_mm[i][1])
+        .min_by(|p, q| (p - x2_mm).abs().total_cmp(&(q - x2_mm).abs()))
+        .ok_or_else(|| input("no (finite) cell centres".into()))?;
+    let h2 = ok
+        .iter()
+        .map(|&i| (centres_mm[i][1] - near).abs())
+        .filter(|&d| d > tiny)
+        .fold(f64::INFINITY, f64::min);
+    let row: Vec<usize> = ok
+        .iter()
+        .copied()
+        .filter(|&i| (centres_mm[i][1] - near).abs() <= 0.5 * h2.min(f64::MAX))
+        .filter(|&i| {
+            let x1 = centres_mm[i][0];
+            x1 >= x1_range_mm.0 - tiny && x1 <= x1_range_mm.1 + tiny
+        })
+        .collect();
+    if row.is_empty() {
+        return Err(input(format!(
+            "no cells with x1 in {} .. {} mm at x2 = {near:.3} mm",
+            x1_range_mm.0, x1_range_mm.1
+        )));
+    }
+    // columns of equal x1
+    let mut sorted = row.clone();
+    sorted.sort_by(|&i, &j| {
+        centres_mm[i][0]
+            .total_cmp(&centres_mm[j][0])
+            .then(centres_mm[i][2].total_cmp(&centres_mm[j][2]))
+    });
+    let mut columns: Vec<Vec<usize>> = Vec::new();
+    for i in sorted {
+        match columns.last_mut() {
+            Some(col) if (centres_mm[col[0]][0] - centres_mm[i][0]).abs() <= tiny => col.push(i),
+            _ => columns.push(vec![i]),
+        }
+    }
+    for col in &mut columns {
+        col.sort_by(|&i, &j| centres_mm[i][2].total_cmp(&centres_mm[j][2]));
+    }
+    // the plate: columns with the most common cell count
+    let mut counts: Vec<(usize, usize)> = Vec::new();
+    for col in &columns {
+        match counts.iter_mut().find(|(n, _)| *n == col.len()) {
+            Some(c) => c.1 += 1,
+            None => counts.push((col.len(), 1)),
+        }
+    }
+    let modal = counts
+        .iter()
+        .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map(|c| c.0)
+        .unwrap_or(0);
+    let plate: Vec<&Vec<usize>> = columns.iter().filter(|c| c.len() == modal).collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for col in &plate {
+        lo = lo.min(centres_mm[col[0]][2]);
+        hi = hi.max(centres_mm[col[col.len() - 1]][2]);
+    }
+    let mut prof = FlowProfile {
+        x2_mm: near,
+        x1_mm: Vec::new(),
+        x3_mm: Vec::new(),
+        z_mm: Vec::new(),
+        cells: Vec::new(),
+        a11: Vec::new(),
+        a22: Vec::new(),
+    };
+    let mid = 0.5 * (lo + hi);
+    for col in &columns {
+        let inside: Vec<usize> = col
+            .iter()
+            .copied()
+            .filter(|&i| centres_mm[i][2] >= lo - tiny && centres_mm[i][2] <= hi + tiny)
+            .collect();
+        if inside.is_empty() {
+            continue;
+        }
+        let x3: Vec<f64> = inside.iter().map(|&i| centres_mm[i][2]).collect();
+        let n = x3.len();
+        let k = match (layer, surface.side) {
+            (Layer::Surface, SprueSide::Min) => 0,
+            (Layer::Surface, SprueSide::Max) => n - 1,
+            (Layer::Midplane, _) => (0..n)
+                .min_by(|&p, &q| (x3[p] - mid).abs().total_cmp(&(x3[q] - mid).abs()))
+                .unwrap_or(0),
+        };
+        let s = match surface.x3_mm {
+            Some(s) => s,
+            None if n >= 2 => match surface.side {
+                SprueSide::Min => x3[0] - 0.5 * (x3[1] - x3[0]),
+                SprueSide::Max => x3[n - 1] + 0.5 * (x3[n - 1] - x3[n - 2]),
+            },
+            None => f64::NAN,
+        };
+        let i = inside[k];
+        prof.x1_mm.push(centres_mm[i][0]);
+        prof.x3_mm.push(x3[k]);
+        prof.z_mm.push((x3[k] - s).abs());
+        prof.cells.push(i);
+        prof.a11.push(a[i][0]);
+        prof.a22.push(a[i][3]);
+    }
+    Ok(prof)
+}
+
+// ---------------------------------------------------------------------------------------
+// Synthetic CT profiles
+// ---------------------------------------------------------------------------------------
+
+/// A synthetic CT profile made from a simulated column: at each cell-centre `z`, `scans`
+/// noisy copies of the simulated `A11`, `A22` (independent Gaussian noise of standard
+/// deviation `sigma`, seeded ChaCha8, values clipped to `[0, 1]` and `A11 + A22 <= 1`);
+/// the mean over the scans and their min/max. NOT measured data.
+pub fn synthetic_ct(col: &Column, seed: u64, sigma: f64, scans: usize) -> CtProfile {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let scans = scans.max(1);
+    let mut normal = move || {
+        // Box-Muller
+        let u1: f64 = rng.gen::<f64>().max(1e-300);
+        let u2: f64 = rng.gen::<f64>();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    };
+    let round = |x: f64| (x * 1e4).round() / 1e4;
+    let mut ct = CtProfile {
+        source: PathBuf::new(),
+        z_mm: Vec::new(),
+        a11: Vec::new(),
+        a22: Vec::new(),
+        a11_band: Some((Vec::new(), Vec::new())),
+        a22_band: Some((Vec::new(), Vec::new())),
+    };
+    for (k, &z) in col.z_mm.iter().enumerate() {
+        let mut s11 = Vec::with_capacity(scans);
+        let mut s22 = Vec::with_capacity(scans);
+        for _ in 0..scans {
+            let a11 = (col.a[k][0] + sigma * normal()).clamp(0.0, 1.0);
+            let a22 = (col.a[k][3] + sigma * normal()).clamp(0.0, 1.0 - a11);
+            s11.push(round(a11));
+            s22.push(round(a22));
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let mn = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let mx = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        ct.z_mm.push(round(z));
+        ct.a11.push(mean(&s11));
+        ct.a22.push(mean(&s22));
+        if let Some((lo, hi)) = ct.a11_band.as_mut() {
+            lo.push(mn(&s11));
+            hi.push(mx(&s11));
+        }
+        if let Some((lo, hi)) = ct.a22_band.as_mut() {
+            lo.push(mn(&s22));
+            hi.push(mx(&s22));
+        }
+    }
+    ct
+}
