@@ -1006,7 +1006,9 @@ pub fn optimize(
     }
     progress.stage(
         "Nelder-Mead",
-        starts.len() as u64 * (settings.nm_max_iters * 2 + d + 1),
+        starts.len() as u64
+            * (settings.nm_max_iters * 3 / 2 + d + 1)
+            * (settings.nm_restarts as u64 + 1),
     );
     let refined = starts
         .par_iter()

@@ -1,8 +1,8 @@
 //! Fits on the bundled SPH data (`data/sph/meyer2020`).
 //!
 //! The light tests run in debug builds on the first 40 s of the volfrac10 data. The full
-//! fits on volfrac1, volfrac10 and volfrac30 are `#[ignore]`d (heavy in debug); run them
-//! with `cargo test --release --test fit_sph -- --ignored`.
+//! fits on volfrac1, volfrac10 and volfrac30 (about 11 s in release) run in release builds
+//! only (`cargo test --release --test fit_sph`); in debug they are ignored.
 
 use foamfit::closure::ClosureKind;
 use foamfit::fit::{
@@ -137,7 +137,10 @@ fn cli_fits(volfrac: u32, budget: &str) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "heavy in debug: cargo test --release --test fit_sph -- --ignored"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug; runs in release (cargo test --release --test fit_sph)"
+)]
 fn full_fits_order_ft_rsc_ard_rsc_on_all_volume_fractions() {
     for volfrac in [1, 10, 30] {
         let m = cli_fits(volfrac, "default");

@@ -106,6 +106,11 @@ impl Progress for Bar {
     }
     fn advance(&self, n: u64) {
         self.0.inc(n);
+        // The plan is an estimate (repairs, restarts): never show more done than planned.
+        let pos = self.0.position();
+        if self.0.length().is_some_and(|len| pos >= len) {
+            self.0.set_length(pos + 1);
+        }
     }
 }
 
