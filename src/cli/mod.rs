@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+mod compare;
 mod fit;
+mod profile;
 mod solve;
 
 /// Fiber orientation models for short-fiber composites: solve, fit to microscale data,
@@ -31,6 +33,10 @@ enum Command {
     Solve(solve::SolveArgs),
     /// Fit FT, RSC or ARD-RSC parameters to microscale orientation data.
     Fit(fit::FitArgs),
+    /// Compare through-thickness A11, A22 with CT profiles: MSE table and plots.
+    Compare(compare::CompareArgs),
+    /// A11, A22 along the flow path under the surface or in the midplane.
+    Profile(profile::ProfileArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -56,5 +62,7 @@ pub fn run() -> anyhow::Result<()> {
     match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Compare(args) => compare::run(args),
+        Command::Profile(args) => profile::run(args),
     }
 }

@@ -1,0 +1,498 @@
+//! `foamfit compare`: CT profiles against OpenFOAM cases (paper Figs. 9 to 11).
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use foamfit::compare::{
+    compare_column, extract_column, read_case, read_ct_csv, synthetic_ct, write_ct_csv, CaseData,
+    Comparison, CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
+};
+use foamfit::fsutil::write_atomic;
+use foamfit::plot::{bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+#[command(after_long_help = COMPARE_HELP)]
+pub struct CompareArgs {
+    /// CT profile CSV(s): z (mm from the sprue-side surface), A11, A22 and optionally
+    /// A11_min, A11_max, A22_min, A22_max. One file per CT position.
+    #[arg(required_unless_present = "synthetic_ct")]
+    pub ct: Vec<PathBuf>,
+    /// OpenFOAM case directory (serial or decomposed); repeat for several models.
+    #[arg(long = "case", required = true)]
+    pub cases: Vec<PathBuf>,
+    /// Label of each case in the table and plots (one per --case). [default: the
+    /// directory name]
+    #[arg(long = "label")]
+    pub labels: Vec<String>,
+    /// Position of each CT file: CT1, CT2 or 'x1,x2' in mm (one per CT file).
+    /// [default: from the file name (ct1/ct2 in it)]
+    #[arg(long = "position", allow_hyphen_values = true)]
+    pub positions: Vec<String>,
+    /// Time directory to read: latest or a time value.
+    #[arg(long, default_value = "latest")]
+    pub time: String,
+    /// Which x3 face is the sprue-side surface (z = 0): min or max. [default: the case's
+    /// constant/foamfitScene.toml, else min]
+    #[arg(long)]
+    pub sprue_side: Option<String>,
+    /// x3 of the sprue-side surface in mm. [default: the scene's, else half a cell beyond
+    /// the outermost cell centre]
+    #[arg(long, allow_hyphen_values = true)]
+    pub surface_x3: Option<f64>,
+    /// Unit of the mesh coordinates: m (OpenFOAM) or mm.
+    #[arg(long, default_value = "m")]
+    pub mesh_unit: String,
+    /// Do not run 'postProcess -func writeCellCentres' when a case has no C field.
+    #[arg(long)]
+    pub no_postprocess: bool,
+    /// Profile plot like Figs. 9/10 (.png or .svg); the MSE bar chart (Fig. 11) is written
+    /// beside it as <stem>-mse.<ext> unless --bar-plot is given.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// MSE bar chart like Fig. 11 (.png or .svg).
+    #[arg(long)]
+    pub bar_plot: Option<PathBuf>,
+    /// CSV of the MSE table.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// CSV of the profiles at the CT z's (position, label, z, simulated and CT values).
+    #[arg(long)]
+    pub profiles_out: Option<PathBuf>,
+    /// Generator of the synthetic example: write a CT profile made from the (single)
+    /// case's column at the (single) position plus seeded noise, then stop.
+    #[arg(long, hide = true)]
+    pub synthetic_ct: Option<PathBuf>,
+    /// Seed of --synthetic-ct.
+    #[arg(long, hide = true, default_value_t = 1)]
+    pub seed: u64,
+    /// Noise standard deviation of --synthetic-ct.
+    #[arg(long, hide = true, default_value_t = 0.02)]
+    pub noise: f64,
+    /// Number of synthetic scans of --synthetic-ct.
+    #[arg(long, hide = true, default_value_t = 3)]
+    pub scans: usize,
+}
+
+const COMPARE_HELP: &str = "\
+Per case and CT position: the column of cells nearest to the vertical line at (x1, x2),
+z measured from the sprue-side surface, simulation taken at the cell centres when the CT
+z's are cell-centre z's, else linearly interpolated in z; MSE of A11, of A22 and their
+sum over the CT points. Positions: CT1 = (138, 0) mm, CT2 = (216, 0) mm, or the case's
+constant/foamfitScene.toml (ct1_mm, ct2_mm). The mesh is read in metres (--mesh-unit).
+
+Example (paper Figs. 9 and 11):
+  foamfit compare data/ct/ct1-synthetic.csv data/ct/ct2-synthetic.csv \\
+      --position CT1 --position CT2 \\
+      --case runs/ft-bay --label 'FT Bay' --case runs/ard-fit --label 'ARD-RSC fit' \\
+      --out mse.csv --plot profiles.png";
+
+/// The position of the `k`-th CT file.
+fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
+    let given = match args.positions.len() {
+        0 => None,
+        n if n == args.ct.len() || (args.ct.is_empty() && n == 1) => {
+            Some(args.positions[k].as_str())
+        }
+        n => bail!(
+            "{n} --position for {} CT file(s): give one per CT file",
+            args.ct.len()
+        ),
+    };
+    if let Some(s) = given {
+        return s
+            .parse::<Position>()
+            .map_err(|e| anyhow::anyhow!("--position: {e}"));
+    }
+    let stem = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match (stem.contains("ct1"), stem.contains("ct2")) {
+        (true, false) => Ok(Position::Ct1),
+        (false, true) => Ok(Position::Ct2),
+        _ => bail!(
+            "{}: cannot tell the CT position from the file name; give --position CT1|CT2|x1,x2",
+            path.display()
+        ),
+    }
+}
+
+fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
+    let side = match &args.sprue_side {
+        Some(s) => s
+            .parse::<SprueSide>()
+            .map_err(|e| anyhow::anyhow!("--sprue-side: {e}"))?,
+        None => case.scene.sprue_side.unwrap_or_default(),
+    };
+    Ok(Surface {
+        side,
+        x3_mm: args.surface_x3.or(case.scene.sprue_surface_x3_mm),
+    })
+}
+
+fn labels(args: &CompareArgs) -> Result<Vec<String>> {
+    if args.labels.is_empty() {
+        return Ok(args
+            .cases
+            .iter()
+            .map(|c| {
+                c.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| c.display().to_string())
+            })
+            .collect());
+    }
+    if args.labels.len() != args.cases.len() {
+        bail!(
+            "{} --label for {} --case: give one label per case",
+            args.labels.len(),
+            args.cases.len()
+        );
+    }
+    Ok(args.labels.clone())
+}
+
+struct Row {
+    position: String,
+    at_mm: [f64; 2],
+    label: String,
+    case: PathBuf,
+    time: String,
+    cmp: Comparison,
+}
+
+pub fn run(args: CompareArgs) -> Result<()> {
+    let time = args
+        .time
+        .parse::<TimeSel>()
+        .map_err(|e| anyhow::anyhow!("--time: {e}"))?;
+    let unit = args
+        .mesh_unit
+        .parse::<MeshUnit>()
+        .map_err(|e| anyhow::anyhow!("--mesh-unit: {e}"))?;
+    if let Some(s) = &args.sprue_side {
+        s.parse::<SprueSide>()
+            .map_err(|e| anyhow::anyhow!("--sprue-side: {e}"))?;
+    }
+    if let Some(z) = args.surface_x3 {
+        if !z.is_finite() {
+            bail!("--surface-x3: not finite");
+        }
+    }
+    let labels = labels(&args)?;
+    if let Some(out) = &args.synthetic_ct {
+        return make_synthetic(&args, out, time, unit);
+    }
+    let mut cts: Vec<(CtProfile, Position)> = Vec::new();
+    for (k, p) in args.ct.iter().enumerate() {
+        let pos = position_of(&args, k, p)?;
+        let ct = read_ct_csv(p)?;
+        cts.push((ct, pos));
+    }
+    let mut cases = Vec::new();
+    for c in &args.cases {
+        let data = read_case(c, time, unit, !args.no_postprocess)
+            .with_context(|| format!("case {}", c.display()))?;
+        cases.push(data);
+    }
+    let mut rows = Vec::new();
+    for (ct, pos) in &cts {
+        for (data, label) in cases.iter().zip(&labels) {
+            let at = pos.resolve(&data.scene);
+            let col = extract_column(&data.centres_mm, &data.a, at, surface_for(&args, data)?)
+                .with_context(|| format!("case {}", data.case.display()))?;
+            rows.push(Row {
+                position: pos.name(),
+                at_mm: at,
+                label: label.clone(),
+                case: data.case.clone(),
+                time: data.time.clone(),
+                cmp: compare_column(col, ct),
+            });
+        }
+    }
+    print!("{}", table(&rows));
+    if let Some(out) = &args.out {
+        write_atomic(out, mse_csv(&rows).as_bytes())
+            .with_context(|| format!("cannot write {}", out.display()))?;
+        eprintln!("  wrote {}", out.display());
+    }
+    if let Some(out) = &args.profiles_out {
+        write_atomic(out, profiles_csv(&rows, &cts).as_bytes())
+            .with_context(|| format!("cannot write {}", out.display()))?;
+        eprintln!("  wrote {}", out.display());
+    }
+    let bar = args.bar_plot.clone().or_else(|| {
+        args.plot.as_ref().map(|p| {
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "compare".into());
+            let ext = p
+                .extension()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "png".into());
+            p.with_file_name(format!("{stem}-mse.{ext}"))
+        })
+    });
+    if let Some(plot) = &args.plot {
+        plot_profiles(plot, &rows, &cts, &labels)?;
+        eprintln!("  wrote {}", plot.display());
+    }
+    if let Some(bar) = &bar {
+        plot_bars(bar, &rows, &cts, &labels)?;
+        eprintln!("  wrote {}", bar.display());
+    }
+    Ok(())
+}
+
+fn table(rows: &[Row]) -> String {
+    let lw = rows.iter().map(|r| r.label.len()).max().unwrap_or(5).max(5);
+    let pw = rows
+        .iter()
+        .map(|r| r.position.len())
+        .max()
+        .unwrap_or(8)
+        .max(8);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<pw$}  {:<lw$}  {:>8}  {:>3}  {:<14}  {:>11}  {:>11}  {:>11}",
+        "position", "label", "time", "n", "sampling", "MSE_A11", "MSE_A22", "MSE_sum"
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{:<pw$}  {:<lw$}  {:>8}  {:>3}  {:<14}  {:>11.4e}  {:>11.4e}  {:>11.4e}",
+            r.position,
+            r.label,
+            r.time,
+            r.cmp.a11_at_ct.len(),
+            r.cmp.sampling.to_string(),
+            r.cmp.mse_a11,
+            r.cmp.mse_a22,
+            r.cmp.mse_sum()
+        );
+    }
+    s
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn mse_csv(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "position,x1_mm,x2_mm,label,case,time,n_points,sampling,column_x1_mm,column_x2_mm,mse_A11,mse_A22,mse_sum\n",
+    );
+    for r in rows {
+        let c = &r.cmp;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{:e},{:e},{:e}",
+            csv_field(&r.position),
+            r.at_mm[0],
+            r.at_mm[1],
+            csv_field(&r.label),
+            csv_field(&r.case.display().to_string()),
+            r.time,
+            c.a11_at_ct.len(),
+            c.sampling,
+            c.column.centre_mm[0],
+            c.column.centre_mm[1],
+            c.mse_a11,
+            c.mse_a22,
+            c.mse_sum()
+        );
+    }
+    s
+}
+
+fn profiles_csv(rows: &[Row], cts: &[(CtProfile, Position)]) -> String {
+    let mut s = String::from("position,label,z_mm,A11_sim,A22_sim,A11_ct,A22_ct\n");
+    for r in rows {
+        let Some((ct, _)) = cts.iter().find(|(_, p)| p.name() == r.position) else {
+            continue;
+        };
+        for i in 0..ct.len() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                csv_field(&r.position),
+                csv_field(&r.label),
+                ct.z_mm[i],
+                r.cmp.a11_at_ct[i],
+                r.cmp.a22_at_ct[i],
+                ct.a11[i],
+                ct.a22[i]
+            );
+        }
+    }
+    s
+}
+
+fn plot_profiles(
+    path: &Path,
+    rows: &[Row],
+    cts: &[(CtProfile, Position)],
+    labels: &[String],
+) -> Result<()> {
+    let mut panels = Vec::new();
+    for (ct, pos) in cts {
+        let mut p = Panel::new(
+            format!("{} (A11 solid, A22 dashed)", pos.name()),
+            "z from the sprue-side surface [mm]",
+            "A11, A22",
+        );
+        p.y_range = Some((0.0, 1.0));
+        // 0 .. the thickness (last centre + half a cell), or the CT's last z
+        let mut z_end = ct.z_mm.last().copied().unwrap_or(0.0);
+        for r in rows.iter().filter(|r| r.position == pos.name()) {
+            let z = &r.cmp.column.z_mm;
+            if let (Some(a), Some(b)) = (z.first(), z.last()) {
+                z_end = z_end.max(a + b);
+            }
+        }
+        if z_end > 0.0 && z_end.is_finite() {
+            p.x_range = Some((0.0, z_end));
+        }
+        if let Some((lo, hi)) = &ct.a11_band {
+            p.bands.push(Band::new(
+                "CT min/max",
+                ct.z_mm.clone(),
+                lo.clone(),
+                hi.clone(),
+            ));
+        }
+        if let Some((lo, hi)) = &ct.a22_band {
+            p.bands
+                .push(Band::new("", ct.z_mm.clone(), lo.clone(), hi.clone()));
+        }
+        for (k, label) in labels.iter().enumerate() {
+            let Some(r) = rows
+                .iter()
+                .find(|r| &r.label == label && r.position == pos.name())
+            else {
+                continue;
+            };
+            let col = &r.cmp.column;
+            let c = Color::model(k);
+            p.series
+                .push(Series::new(label.clone(), col.z_mm.clone(), col.a11()).with_color(c));
+            p.series.push(
+                Series::new("", col.z_mm.clone(), col.a22())
+                    .with_color(c)
+                    .with_style(LineStyle::Dashed),
+            );
+        }
+        p.series.push(
+            Series::new("CT A11, A22", ct.z_mm.clone(), ct.a11.clone())
+                .with_style(LineStyle::Markers),
+        );
+        p.series
+            .push(Series::new("", ct.z_mm.clone(), ct.a22.clone()).with_style(LineStyle::Markers));
+        panels.push(p);
+    }
+    let cols = panels.len().clamp(1, 2);
+    plot_panels(
+        path,
+        "Through-thickness orientation at the CT positions",
+        &panels,
+        cols,
+    )
+    .with_context(|| format!("plot {}", path.display()))
+}
+
+fn plot_bars(
+    path: &Path,
+    rows: &[Row],
+    cts: &[(CtProfile, Position)],
+    labels: &[String],
+) -> Result<()> {
+    let mut categories = Vec::new();
+    for (_, pos) in cts {
+        for comp in ["A11", "A22", "sum"] {
+            categories.push(format!("{comp} {}", pos.name()));
+        }
+    }
+    let groups: Vec<BarGroup> = labels
+        .iter()
+        .enumerate()
+        .map(|(k, label)| {
+            let mut values = Vec::new();
+            for (_, pos) in cts {
+                match rows
+                    .iter()
+                    .find(|r| &r.label == label && r.position == pos.name())
+                {
+                    Some(r) => values.extend([r.cmp.mse_a11, r.cmp.mse_a22, r.cmp.mse_sum()]),
+                    None => values.extend([f64::NAN; 3]),
+                }
+            }
+            BarGroup {
+                label: label.clone(),
+                values,
+                color: Color::model(k),
+            }
+        })
+        .collect();
+    bar_chart(
+        path,
+        "Mean squared error against CT",
+        &categories,
+        &groups,
+        "MSE",
+    )
+    .with_context(|| format!("plot {}", path.display()))
+}
+
+fn make_synthetic(args: &CompareArgs, out: &Path, time: TimeSel, unit: MeshUnit) -> Result<()> {
+    if args.cases.len() != 1 || args.positions.len() > 1 {
+        bail!("--synthetic-ct takes one --case and at most one --position");
+    }
+    if !(args.noise.is_finite() && args.noise >= 0.0) {
+        bail!("--noise: must be finite and >= 0");
+    }
+    let pos = match args.positions.first() {
+        Some(s) => s
+            .parse::<Position>()
+            .map_err(|e| anyhow::anyhow!("--position: {e}"))?,
+        None => Position::Ct1,
+    };
+    let case = &args.cases[0];
+    let data = read_case(case, time, unit, !args.no_postprocess)
+        .with_context(|| format!("case {}", case.display()))?;
+    let at = pos.resolve(&data.scene);
+    let col = extract_column(&data.centres_mm, &data.a, at, surface_for(args, &data)?)?;
+    let ct = synthetic_ct(&col, args.seed, args.noise, args.scans);
+    let comment = format!(
+        "SYNTHETIC example CT profile -- NOT measured data.\n\
+         Made by: foamfit compare --synthetic-ct {} --case {} --position {} --time {} \
+         --seed {} --noise {} --scans {}\n\
+         = the simulated column at ({}, {}) mm (cells at x1 = {:.3}, x2 = {:.3} mm, time {}) \
+         plus Gaussian noise (sd {}) in {} synthetic scans; A11/A22 = scan mean, _min/_max \
+         = scan range. z in mm from the sprue-side surface.",
+        out.display(),
+        case.display(),
+        pos.name(),
+        args.time,
+        args.seed,
+        args.noise,
+        args.scans,
+        at[0],
+        at[1],
+        col.centre_mm[0],
+        col.centre_mm[1],
+        data.time,
+        args.noise,
+        args.scans
+    );
+    write_ct_csv(out, &ct, &comment)?;
+    eprintln!("  wrote {} (synthetic)", out.display());
+    Ok(())
+}
