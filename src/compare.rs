@@ -20,8 +20,9 @@
 //! here are in mm ([`MeshUnit`] converts).
 //!
 //! The column at `(x1, x2)` ([`extract_column`]): the cell whose centre is horizontally
-//! nearest to the vertical line, and every cell whose centre lies within half a
-//! horizontal cell size of that centre's `(x1, x2)`, sorted by `x3`. `z` is measured from
+//! nearest to the vertical line, and every cell whose centre lies within half a cell size
+//! of that centre's `(x1, x2)`, along `x1` and along `x2` separately (a cell size is the
+//! smallest non-zero offset of another centre), sorted by `x3`. `z` is measured from
 //! the sprue-side surface: an explicit `x3` of that surface, or, by default, half a cell
 //! beyond the outermost centre on the sprue side (exact for a uniform spacing over the
 //! thickness, as in the paper's eleven layers).
@@ -57,11 +58,8 @@ pub const CT_TOL: f64 = 1e-6;
 /// Errors of this module. Row errors carry the 1-based line number.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
-    #[error("{}: cannot read: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    #[error("{}: {err}", .path.display())]
+    Io { path: PathBuf, err: std::io::Error },
     #[error("{}: no header line; expected a header with the columns z,A11,A22 (optionally A11_min,A11_max,A22_min,A22_max)", .path.display())]
     Empty { path: PathBuf },
     #[error("{}:{line}: {message}", .path.display())]
@@ -134,9 +132,9 @@ const COLS: [&str; 7] = [
 
 /// Reads and validates a CT profile CSV (see the module documentation).
 pub fn read_ct_csv(path: &Path) -> Result<CtProfile, CompareError> {
-    let bytes = std::fs::read(path).map_err(|source| CompareError::Io {
+    let bytes = std::fs::read(path).map_err(|err| CompareError::Io {
         path: path.to_path_buf(),
-        source,
+        err,
     })?;
     let text =
         String::from_utf8(bytes).map_err(|e| row_err(path, 1, format!("not UTF-8 text ({e})")))?;
@@ -322,9 +320,9 @@ pub fn ct_csv_string(ct: &CtProfile, comment: &str) -> String {
 
 /// Writes [`ct_csv_string`] atomically.
 pub fn write_ct_csv(path: &Path, ct: &CtProfile, comment: &str) -> Result<(), CompareError> {
-    write_atomic(path, ct_csv_string(ct, comment).as_bytes()).map_err(|source| CompareError::Io {
+    write_atomic(path, ct_csv_string(ct, comment).as_bytes()).map_err(|err| CompareError::Io {
         path: path.to_path_buf(),
-        source,
+        err,
     })
 }
 
@@ -469,9 +467,9 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
     if !path.exists() {
         return Ok(Scene::default());
     }
-    let text = std::fs::read_to_string(&path).map_err(|source| CompareError::Io {
+    let text = std::fs::read_to_string(&path).map_err(|err| CompareError::Io {
         path: path.clone(),
-        source,
+        err,
     })?;
     let bad = |message: String| CompareError::Scene {
         path: path.clone(),
@@ -780,8 +778,9 @@ pub struct Column {
     pub at_mm: [f64; 2],
     /// The column's `(x1, x2)` (the nearest centre's), mm.
     pub centre_mm: [f64; 2],
-    /// The horizontal cell size used for the selection, mm (infinite for a single column).
-    pub cell_size_mm: f64,
+    /// The horizontal cell sizes `(x1, x2)` used for the selection, mm (infinite when
+    /// the mesh has a single column).
+    pub cell_size_mm: [f64; 2],
     /// The sprue-side surface's `x3`, mm.
     pub surface_x3_mm: f64,
     /// Cell indices.
@@ -848,24 +847,31 @@ pub fn extract_column(
         .ok_or_else(|| input("no (finite) cell centres".into()))?;
     let p0 = [centres_mm[i0][0], centres_mm[i0][1]];
     let tiny = 1e-9 * extent(centres_mm).max(1e-300);
-    let h = centres_mm
-        .iter()
-        .filter(|c| finite(c))
-        .map(|c| hdist(c, p0))
-        .filter(|&d| d > tiny)
-        .fold(f64::INFINITY, f64::min);
-    if h.is_finite() && d0 > h {
+    // horizontal cell sizes along x1 and x2: the smallest non-zero centre offsets
+    let size = |k: usize| {
+        centres_mm
+            .iter()
+            .filter(|c| finite(c))
+            .map(|c| (c[k] - p0[k]).abs())
+            .filter(|&d| d > tiny)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let h = [size(0), size(1)];
+    let off = [(at_mm[0] - p0[0]).abs(), (at_mm[1] - p0[1]).abs()];
+    if (0..2).any(|k| h[k].is_finite() && off[k] > h[k]) {
         return Err(input(format!(
             "position x1 = {} mm, x2 = {} mm is not on the mesh: the nearest cell centre \
-             is {d0:.3} mm away at ({:.3}, {:.3}) mm (cell size {h:.3} mm; is the mesh in \
-             metres?)",
-            at_mm[0], at_mm[1], p0[0], p0[1]
+             is {d0:.3} mm away at ({:.3}, {:.3}) mm (cell sizes {:.3}, {:.3} mm; is the \
+             mesh unit right?)",
+            at_mm[0], at_mm[1], p0[0], p0[1], h[0], h[1]
         )));
     }
     let mut cells: Vec<usize> = centres_mm
         .iter()
         .enumerate()
-        .filter(|(_, c)| finite(c) && hdist(c, p0) <= 0.5 * h)
+        .filter(|(_, c)| {
+            finite(c) && (0..2).all(|k| (c[k] - p0[k]).abs() <= 0.5 * h[k].min(f64::MAX))
+        })
         .map(|(i, _)| i)
         .collect();
     cells.sort_by(|&i, &j| centres_mm[i][2].total_cmp(&centres_mm[j][2]));
