@@ -11,6 +11,7 @@ pub mod dict;
 pub mod error;
 pub mod field;
 pub mod parse;
+pub mod plate;
 
 pub use error::{FoamError, Loc};
 pub use field::{

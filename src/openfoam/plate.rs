@@ -1,0 +1,896 @@
+//! The injection-moulded plate of the paper (Sect. 3.3.2): plate, central sprue, nozzle
+//! and part of the screw chamber, filled by VOF (`interFoam`) with the plugin's
+//! orientation transport (`fiberOrientation`) and anisotropic viscosity
+//! (`anisotropicViscosity` with `phase alpha.melt`).
+//!
+//! * [`scene`]: the scene file (dimensions, CT positions; documented assumptions) and the
+//!   resolution presets;
+//! * [`mesh`]: the blockMesh block structure (O-grids joined to the plate blocks);
+//! * [`write_plate_case`]: the whole case directory.
+//!
+//! What is modelled today: isothermal filling with a constant matrix viscosity (see
+//! `docs/plate.md`); the non-isothermal, curing, Castro-Macosko model of the paper is not
+//! implemented yet.
+
+pub mod mesh;
+pub mod scene;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::dict::{Dict, FoamFileWriter, Value};
+use super::field::ValueKind;
+use crate::fsutil::write_atomic;
+use crate::material::pipes_viscosities;
+use crate::model::{ModelKind, ModelSpec};
+use crate::params::{CiParam, ClosureParams, FiberParams, ModelParams, Params, FORMAT};
+
+pub use mesh::{Part, PatchKind, PlateMesh};
+pub use scene::{MeshSpec, Resolution, Scene};
+
+/// The plugin library's file name.
+pub const PLUGIN_LIBRARY: &str = "libfoamfitFiber.so";
+/// Environment variable naming the plugin build folder (holding `lib/libfoamfitFiber.so`).
+pub const PLUGIN_DIR_ENV: &str = "FOAMFIT_PLUGIN_DIR";
+/// The material file shipped with foamfit.
+pub const DEFAULT_MATERIAL: &str = include_str!("../../data/materials/phenolic-gf20.toml");
+/// The record of what `prepare plate` wrote, in the case directory.
+pub const RECORD_FILE: &str = "foamfit-plate.toml";
+/// The VOF solver.
+pub const SOLVER: &str = "interFoam";
+
+#[derive(Debug, thiserror::Error)]
+pub enum PlateError {
+    #[error("{}: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: {message}", .path.display())]
+    Scene { path: PathBuf, message: String },
+    #[error("{}: {message}", .path.display())]
+    Material { path: PathBuf, message: String },
+    #[error("parameters: {0}")]
+    Params(String),
+    #[error("{}: exists and is not empty (use --force to replace an OpenFOAM case)", .0.display())]
+    Exists(PathBuf),
+    #[error("{}: exists and is not an OpenFOAM case (no system/controlDict); not replaced", .0.display())]
+    NotACase(PathBuf),
+    #[error("{0}")]
+    Invalid(String),
+    #[error(transparent)]
+    Foam(#[from] super::FoamError),
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlateError + '_ {
+    move |source| PlateError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The material numbers the isothermal run uses (the rest of the file is documentation
+/// of the not yet implemented non-isothermal model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    pub format: u32,
+    pub name: String,
+    pub fiber: MaterialFiber,
+    pub melt: MaterialMelt,
+    #[serde(flatten)]
+    pub other: toml::Table,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MaterialFiber {
+    pub volume_fraction: f64,
+    pub aspect_ratio: f64,
+    #[serde(flatten)]
+    pub other: toml::Table,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MaterialMelt {
+    /// kg/m3
+    pub density: f64,
+    /// Pa s
+    pub viscosity: f64,
+    #[serde(flatten)]
+    pub other: toml::Table,
+}
+
+impl Material {
+    pub fn parse(text: &str, origin: &Path) -> Result<Material, PlateError> {
+        let err = |message: String| PlateError::Material {
+            path: origin.to_path_buf(),
+            message,
+        };
+        let m: Material =
+            toml::from_str(text).map_err(|e| err(e.to_string().trim_end().replace('\n', " | ")))?;
+        if m.format != 1 {
+            return Err(err(format!("format: expected 1, got {}", m.format)));
+        }
+        let checks = [
+            ("melt.density", m.melt.density),
+            ("melt.viscosity", m.melt.viscosity),
+            ("fiber.aspect_ratio", m.fiber.aspect_ratio),
+        ];
+        for (name, v) in checks {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(format!("{name}: must be positive, got {v}")));
+            }
+        }
+        let phi = m.fiber.volume_fraction;
+        if !(phi > 0.0 && phi < crate::material::PHI_MAX_HEXAGONAL) {
+            return Err(err(format!(
+                "fiber.volume_fraction: must be in (0, pi/sqrt(12)), got {phi}"
+            )));
+        }
+        Ok(m)
+    }
+
+    pub fn load(path: &Path) -> Result<Material, PlateError> {
+        let text = fs::read_to_string(path).map_err(io_err(path))?;
+        Material::parse(&text, path)
+    }
+
+    pub fn default_material() -> Material {
+        // Checked by a unit test.
+        Material::parse(DEFAULT_MATERIAL, Path::new("phenolic-gf20.toml"))
+            .expect("the shipped material file parses")
+    }
+}
+
+/// The four orientation models the paper compares (Sect. 4.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+pub enum ModelPreset {
+    /// Folgar-Tucker, C_I from Bay (eq. 14; 0.0038, Table 3).
+    #[value(name = "ft-bay")]
+    FtBay,
+    /// Folgar-Tucker, C_I fitted to the SPH results (0.0010, Table 3).
+    #[value(name = "ft-fitted")]
+    FtFitted,
+    /// ARD-RSC with Phelps and Tucker's parameters (b = 1.924e-4 .. 0, kappa = 1/30).
+    #[value(name = "ard-rsc-pt")]
+    ArdRscPt,
+    /// ARD-RSC fitted to the SPH results (Table 4).
+    #[value(name = "ard-rsc-fitted")]
+    ArdRscFitted,
+}
+
+impl ModelPreset {
+    /// The preset as a params.toml (fiber from `material`, IBOF5, Zhang's equivalent
+    /// aspect ratio as in the paper).
+    pub fn params(self, material: &Material) -> Params {
+        let model = match self {
+            ModelPreset::FtBay => ModelParams {
+                name: ModelKind::FolgarTucker,
+                ci: Some(CiParam::Correlation("bay".into())),
+                kappa: None,
+                b: None,
+            },
+            ModelPreset::FtFitted => ModelParams {
+                name: ModelKind::FolgarTucker,
+                ci: Some(CiParam::Value(0.0010)),
+                kappa: None,
+                b: None,
+            },
+            ModelPreset::ArdRscPt => ModelParams {
+                name: ModelKind::ArdRsc,
+                ci: None,
+                kappa: Some(1.0 / 30.0),
+                b: Some([1.924e-4, 5.839e-3, 0.04, 1.168e-5, 0.0]),
+            },
+            ModelPreset::ArdRscFitted => ModelParams {
+                name: ModelKind::ArdRsc,
+                ci: None,
+                kappa: Some(0.5275),
+                b: Some([8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14]),
+            },
+        };
+        Params {
+            format: FORMAT,
+            fiber: FiberParams {
+                aspect_ratio: material.fiber.aspect_ratio,
+                equivalent: crate::material::Equivalent::Zhang,
+                volume_fraction: Some(material.fiber.volume_fraction),
+            },
+            model,
+            closure: ClosureParams::default(),
+            flow: None,
+            initial: None,
+            solver: None,
+            fit: None,
+        }
+    }
+}
+
+/// Everything `write_plate_case` needs.
+#[derive(Debug, Clone)]
+pub struct PlateCase {
+    pub scene: Scene,
+    pub resolution: Resolution,
+    pub material: Material,
+    pub params: Params,
+    /// Label of where the parameters came from (preset name or file).
+    pub params_source: String,
+    /// Volume flow at the inlet in cm^3/s (paper Table 1: 50 or 75).
+    pub speed_cm3_s: f64,
+    /// Stop after this fraction of the filling time (1 = fill completely, plus the
+    /// scene's fill margin); < 1 for short test runs.
+    pub fill_fraction: f64,
+    /// Plugin library to load (absolute path), or None for the bare name on
+    /// LD_LIBRARY_PATH.
+    pub plugin: Option<PathBuf>,
+    /// Add the anisotropic viscosity fvOption (else Newtonian matrix viscosity).
+    pub anisotropic: bool,
+}
+
+/// What was written (also saved as `foamfit-plate.toml` in the case).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlateRecord {
+    pub resolution: String,
+    pub n_cells: usize,
+    pub cells_per_part: Vec<(String, usize)>,
+    pub speed_cm3_s: f64,
+    /// m^3
+    pub cavity_volume: f64,
+    /// m^3 of melt at t = 0 (nozzle, head, chamber)
+    pub initial_melt_volume: f64,
+    /// s: cavity volume / flow rate
+    pub fill_time: f64,
+    pub end_time: f64,
+    pub write_interval: f64,
+    pub model: String,
+    pub params_source: String,
+    pub anisotropic: bool,
+    /// kinematic viscosities in m2/s
+    pub nu_matrix: f64,
+    pub nu_implicit: f64,
+    pub density: f64,
+    /// Sample points (m) of each set, in the order of the sets function object.
+    pub sets: Vec<(String, Vec<[f64; 3]>)>,
+}
+
+/// The plugin library: `$FOAMFIT_PLUGIN_DIR/lib/libfoamfitFiber.so`, else the build folder
+/// of this source tree. None if neither exists.
+pub fn find_plugin() -> Option<PathBuf> {
+    let candidates: Vec<PathBuf> = match std::env::var_os(PLUGIN_DIR_ENV) {
+        Some(dir) if !dir.is_empty() => {
+            let dir = PathBuf::from(dir);
+            vec![
+                dir.join("lib").join(PLUGIN_LIBRARY),
+                dir.join(PLUGIN_LIBRARY),
+            ]
+        }
+        _ => vec![Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("build/of-plugin/lib")
+            .join(PLUGIN_LIBRARY)],
+    };
+    candidates
+        .into_iter()
+        .find(|c| c.is_file())
+        .and_then(|c| fs::canonicalize(c).ok())
+}
+
+/// The plugin's name for a model.
+fn plugin_model_name(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Jeffery => "Jeffery",
+        ModelKind::FolgarTucker => "FT",
+        ModelKind::Rsc => "RSC",
+        ModelKind::ArdRsc => "ARD-RSC",
+    }
+}
+
+/// Kinematic viscosity the solver applies implicitly with the fiber stress: the largest
+/// effective viscosity of eqs. 9-11 (uniaxial extension along aligned fibers,
+/// `(eta11 - 4 eta12 + eta23)/3 + eta23`), at least `eta23`. With the implicit part at
+/// least half of every mode's viscosity the lagged explicit remainder is stable at any
+/// time step (amplification `|nu - nuImplicit| / nuImplicit < 1` for a diffusion mode);
+/// docs/plate.md.
+pub fn stabilising_nu(nu_matrix: f64, phi: f64, r: f64) -> f64 {
+    let p = pipes_viscosities(nu_matrix, phi, r);
+    let aligned = (p.eta11 - 4.0 * p.eta12 + p.eta23) / 3.0 + p.eta23;
+    aligned.max(p.eta23)
+}
+
+/// Sample points of the sets function object (m).
+pub fn sample_sets(scene: &Scene, mesh: &MeshSpec) -> Vec<(String, Vec<[f64; 3]>)> {
+    let mm = 1e-3;
+    let h = scene.plate.thickness;
+    let n = mesh.n_thickness;
+    let dz = h / n as f64;
+    let through = |ct: [f64; 2]| -> Vec<[f64; 3]> {
+        // Cell-centre heights, from the sprue-side surface (x3 = 0) down.
+        (0..n)
+            .map(|k| [ct[0] * mm, ct[1] * mm, -(k as f64 + 0.5) * dz * mm])
+            .collect()
+    };
+    let end = scene.sampling.ct2[0];
+    let steps = (end / scene.sampling.flow_path_step).floor() as usize;
+    let along = |z: f64| -> Vec<[f64; 3]> {
+        (0..=steps)
+            .map(|i| [i as f64 * scene.sampling.flow_path_step * mm, 0.0, z * mm])
+            .collect()
+    };
+    vec![
+        ("CT1".into(), through(scene.sampling.ct1)),
+        ("CT2".into(), through(scene.sampling.ct2)),
+        ("surface".into(), along(-0.5 * dz)),
+        ("midplane".into(), along(-0.5 * h)),
+    ]
+}
+
+fn prepare_dir(out: &Path, force: bool) -> Result<(), PlateError> {
+    if out.exists() {
+        let empty = fs::read_dir(out).map_err(io_err(out))?.next().is_none();
+        if !empty {
+            if !force {
+                return Err(PlateError::Exists(out.to_path_buf()));
+            }
+            if !out.join("system/controlDict").is_file() {
+                return Err(PlateError::NotACase(out.to_path_buf()));
+            }
+            fs::remove_dir_all(out).map_err(io_err(out))?;
+        }
+    }
+    for d in ["system", "constant", "0"] {
+        fs::create_dir_all(out.join(d)).map_err(io_err(out))?;
+    }
+    Ok(())
+}
+
+fn write(w: FoamFileWriter, path: &Path) -> Result<(), PlateError> {
+    w.write(path)?;
+    Ok(())
+}
+
+fn banner(what: &str) -> String {
+    format!(
+        "foamfit plate case (paper Sect. 3.3.2): {what}\nWritten by foamfit {}; regenerate with `foamfit prepare plate` rather than edit.",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+fn dictionary(object: &str, location: &str, body: Dict) -> FoamFileWriter {
+    FoamFileWriter::new("dictionary", object)
+        .location(location)
+        .banner(banner(object))
+        .body(body)
+}
+
+fn patch(ty: &str) -> Dict {
+    Dict::new().entry("type", Value::word(ty))
+}
+
+/// Writes the case to `out` (which must be absent or empty, or an OpenFOAM case with
+/// `force`). Returns the record.
+pub fn write_plate_case(
+    case: &PlateCase,
+    out: &Path,
+    force: bool,
+) -> Result<PlateRecord, PlateError> {
+    case.scene
+        .validate()
+        .map_err(|m| PlateError::Invalid(format!("scene: {m}")))?;
+    if !(case.speed_cm3_s.is_finite() && case.speed_cm3_s > 0.0) {
+        return Err(PlateError::Invalid(format!(
+            "--speed: must be a positive volume flow in cm^3/s, got {}",
+            case.speed_cm3_s
+        )));
+    }
+    if !(case.fill_fraction > 0.0 && case.fill_fraction <= 1.0) {
+        return Err(PlateError::Invalid(format!(
+            "fill fraction must be in (0, 1], got {}",
+            case.fill_fraction
+        )));
+    }
+    let spec: ModelSpec = case
+        .params
+        .model_spec()
+        .map_err(|(f, m)| PlateError::Params(format!("{f}: {m}")))?;
+    if case.params.closure.name != crate::closure::ClosureKind::Ibof5 {
+        return Err(PlateError::Params(
+            "closure: the OpenFOAM plugin implements only ibof5".into(),
+        ));
+    }
+    let mspec = case.resolution.spec();
+    let mesh = PlateMesh::build(&case.scene, &mspec);
+    prepare_dir(out, force)?;
+
+    let scene = &case.scene;
+    let q = case.speed_cm3_s * 1e-6; // m3/s
+    let cavity = scene.cavity_volume() * 1e-9;
+    let fill_time = cavity / q;
+    let end_time = fill_time * (1.0 + scene.sampling.fill_margin) * case.fill_fraction;
+    let write_interval = end_time / scene.sampling.n_times as f64;
+    let rho = case.material.melt.density;
+    let nu_m = case.material.melt.viscosity / rho;
+    let phi = case
+        .params
+        .fiber
+        .volume_fraction
+        .unwrap_or(case.material.fiber.volume_fraction);
+    let r_geom = case.params.fiber.aspect_ratio;
+    let nu_impl = if case.anisotropic {
+        stabilising_nu(nu_m, phi, r_geom)
+    } else {
+        nu_m
+    };
+    let lib = match &case.plugin {
+        Some(p) => p.display().to_string(),
+        None => PLUGIN_LIBRARY.to_string(),
+    };
+
+    // system/blockMeshDict
+    let bm = FoamFileWriter::new("dictionary", "blockMeshDict")
+        .location("system")
+        .banner(banner(&format!(
+            "blockMeshDict, resolution '{}', {} cells",
+            case.resolution.name(),
+            mesh.n_cells()
+        )))
+        .body(Dict::new().raw(mesh.block_mesh_dict()));
+    write(bm, &out.join("system/blockMeshDict"))?;
+
+    // system/controlDict
+    let sets = sample_sets(scene, &mspec);
+    let mut sets_dict = Dict::new();
+    for (name, pts) in &sets {
+        sets_dict.push_sub(
+            name.clone(),
+            Dict::new()
+                .entry("type", Value::word("cloud"))
+                .entry("axis", Value::word("xyz"))
+                .entry("points", Value::list(pts.iter().map(|p| Value::list(*p)))),
+        );
+    }
+    let fiber_fo = {
+        let mut d = Dict::new()
+            .entry("type", Value::word("fiberOrientation"))
+            .entry("libs", Value::list([Value::string(lib.clone())]))
+            .entry("field", Value::word("A"))
+            .entry("U", Value::word("U"))
+            .entry("phi", Value::word("phi"))
+            .entry("model", Value::word(plugin_model_name(spec.kind)))
+            .entry("aspectRatio", spec.aspect_ratio);
+        if spec.kind.uses_ci() {
+            d.push_entry("CI", spec.ci);
+        }
+        if spec.kind.uses_kappa() {
+            d.push_entry("kappa", spec.kappa);
+        }
+        if spec.kind.uses_b() {
+            d.push_entry("b", Value::list(spec.b));
+        }
+        d.entry("projection", Value::word("on"))
+    };
+    let functions = Dict::new().sub("fiberOrientation1", fiber_fo).sub(
+        "samples",
+        Dict::new()
+            .entry("type", Value::word("sets"))
+            .entry("libs", Value::list([Value::string("libsampling.so")]))
+            .entry("writeControl", Value::word("writeTime"))
+            .entry("interpolationScheme", Value::word("cellPoint"))
+            .entry("setFormat", Value::word("raw"))
+            .entry(
+                "fields",
+                Value::list([
+                    Value::word("A"),
+                    Value::word("alpha.melt"),
+                    Value::word("U"),
+                ]),
+            )
+            .sub("sets", sets_dict),
+    );
+    let control = Dict::new()
+        .entry("application", Value::word(SOLVER))
+        .comment("The plugin, at the top level so the fvOption type is known.")
+        .entry("libs", Value::list([Value::string(lib.clone())]))
+        .blank()
+        .entry("startFrom", Value::word("startTime"))
+        .entry("startTime", 0)
+        .entry("stopAt", Value::word("endTime"))
+        .entry("endTime", end_time)
+        .entry("deltaT", 1e-5)
+        .entry("writeControl", Value::word("adjustableRunTime"))
+        .entry("writeInterval", write_interval)
+        .entry("purgeWrite", 0)
+        .entry("writeFormat", Value::word("ascii"))
+        .entry("writePrecision", 10)
+        .entry("writeCompression", Value::word("off"))
+        .entry("timeFormat", Value::word("general"))
+        .entry("timePrecision", 8)
+        .entry("runTimeModifiable", Value::word("false"))
+        .entry("adjustTimeStep", Value::word("yes"))
+        .entry("maxCo", 0.5)
+        .entry("maxAlphaCo", 0.5)
+        .entry("maxDeltaT", fill_time / 200.0)
+        .blank()
+        .sub("functions", functions);
+    write(
+        dictionary("controlDict", "system", control),
+        &out.join("system/controlDict"),
+    )?;
+
+    // system/fvSchemes
+    let schemes = Dict::new()
+        .sub(
+            "ddtSchemes",
+            Dict::new().entry("default", Value::word("Euler")),
+        )
+        .sub(
+            "gradSchemes",
+            Dict::new().entry("default", Value::seq(["Gauss", "linear"])),
+        )
+        .sub(
+            "divSchemes",
+            Dict::new()
+                .entry("default", Value::word("none"))
+                .entry(
+                    "div(rhoPhi,U)",
+                    Value::seq(["Gauss", "linearUpwind", "grad(U)"]),
+                )
+                .entry("div(phi,alpha)", Value::seq(["Gauss", "vanLeer"]))
+                .entry("div(phirb,alpha)", Value::seq(["Gauss", "linear"]))
+                .entry(
+                    "div(((rho*nuEff)*dev2(T(grad(U)))))",
+                    Value::seq(["Gauss", "linear"]),
+                )
+                .entry("div(phi,A)", Value::seq(["Gauss", "upwind"]))
+                .entry("div(tauFiber)", Value::seq(["Gauss", "linear"])),
+        )
+        .sub(
+            "laplacianSchemes",
+            Dict::new().entry("default", Value::seq(["Gauss", "linear", "corrected"])),
+        )
+        .sub(
+            "interpolationSchemes",
+            Dict::new().entry("default", Value::word("linear")),
+        )
+        .sub(
+            "snGradSchemes",
+            Dict::new().entry("default", Value::word("corrected")),
+        );
+    write(
+        dictionary("fvSchemes", "system", schemes),
+        &out.join("system/fvSchemes"),
+    )?;
+
+    // system/fvSolution
+    let solver = |s: &str, p: &str, tol: f64| {
+        Dict::new()
+            .entry("solver", Value::word(s))
+            .entry(
+                if s == "smoothSolver" {
+                    "smoother"
+                } else {
+                    "preconditioner"
+                },
+                Value::word(p),
+            )
+            .entry("tolerance", tol)
+            .entry("relTol", 0)
+    };
+    let solution = Dict::new()
+        .sub(
+            "solvers",
+            Dict::new()
+                .sub(
+                    "\"alpha.melt.*\"",
+                    Dict::new()
+                        .entry("nAlphaCorr", 2)
+                        .entry("nAlphaSubCycles", 1)
+                        .entry("cAlpha", 1)
+                        .entry("MULESCorr", Value::word("yes"))
+                        .entry("nLimiterIter", 3)
+                        .entry("solver", Value::word("smoothSolver"))
+                        .entry("smoother", Value::word("symGaussSeidel"))
+                        .entry("tolerance", 1e-8)
+                        .entry("relTol", 0),
+                )
+                .sub("\"pcorr.*\"", solver("PCG", "DIC", 1e-8))
+                .sub("p_rgh", solver("PCG", "DIC", 1e-8).entry("relTol", 0.01))
+                .sub("p_rghFinal", solver("PCG", "DIC", 1e-8))
+                .sub("\"(U|UFinal)\"", solver("PBiCGStab", "DILU", 1e-9))
+                .sub("A", solver("PBiCGStab", "DILU", 1e-12)),
+        )
+        .sub(
+            "PIMPLE",
+            Dict::new()
+                .entry("momentumPredictor", Value::word("yes"))
+                .entry("nOuterCorrectors", 1)
+                .entry("nCorrectors", 3)
+                .entry("nNonOrthogonalCorrectors", 0),
+        );
+    write(
+        dictionary("fvSolution", "system", solution),
+        &out.join("system/fvSolution"),
+    )?;
+
+    // system/decomposeParDict
+    let decomp = Dict::new()
+        .entry("numberOfSubdomains", 2)
+        .entry("method", Value::word("scotch"));
+    write(
+        dictionary("decomposeParDict", "system", decomp),
+        &out.join("system/decomposeParDict"),
+    )?;
+
+    // constant/
+    let transport = Dict::new()
+        .entry("phases", Value::list(["melt", "air"]))
+        .blank()
+        .comment(format!(
+            "melt: nu is the part of the viscous stress the solver treats implicitly.\n{}",
+            if case.anisotropic {
+                format!(
+                    "With the fiber stress it is the stabilising value {nu_impl:.6} m2/s (largest\neffective viscosity of eqs. 9-11 for matrix nu {nu_m:.6} m2/s); the fvOption\nadds the rest explicitly, so that the sum is eq. 9."
+                )
+            } else {
+                "Newtonian matrix: nu = eta/rho.".to_string()
+            }
+        ))
+        .sub(
+            "melt",
+            Dict::new()
+                .entry("transportModel", Value::word("Newtonian"))
+                .entry("nu", nu_impl)
+                .entry("rho", rho),
+        )
+        .sub(
+            "air",
+            Dict::new()
+                .entry("transportModel", Value::word("Newtonian"))
+                .entry("nu", 1.48e-5)
+                .entry("rho", 1.0),
+        )
+        .blank()
+        .entry("sigma", 0);
+    write(
+        dictionary("transportProperties", "constant", transport),
+        &out.join("constant/transportProperties"),
+    )?;
+    write(
+        dictionary(
+            "turbulenceProperties",
+            "constant",
+            Dict::new().entry("simulationType", Value::word("laminar")),
+        ),
+        &out.join("constant/turbulenceProperties"),
+    )?;
+    let g = FoamFileWriter::new("uniformDimensionedVectorField", "g")
+        .location("constant")
+        .banner(banner("g: gravity neglected (Re << 1, viscosity 1e3 Pa s)"))
+        .body(
+            Dict::new()
+                .entry("dimensions", Value::dimensions([0, 1, -2, 0, 0, 0, 0]))
+                .entry("value", Value::list([0.0, 0.0, 0.0])),
+        );
+    write(g, &out.join("constant/g"))?;
+    let mut fvopt = Dict::new();
+    if case.anisotropic {
+        fvopt.push_sub(
+            "fiberViscosity",
+            Dict::new()
+                .entry("type", Value::word("anisotropicViscosity"))
+                .entry("active", Value::word("yes"))
+                .sub(
+                    "anisotropicViscosityCoeffs",
+                    Dict::new()
+                        .entry("fields", Value::list(["U"]))
+                        .entry("A", Value::word("A"))
+                        .entry("volumeFraction", phi)
+                        .entry("aspectRatio", r_geom)
+                        .entry("nu", nu_m)
+                        .entry("nuImplicit", nu_impl)
+                        .entry("phase", Value::word("alpha.melt")),
+                ),
+        );
+    }
+    write(
+        dictionary("fvOptions", "constant", fvopt),
+        &out.join("constant/fvOptions"),
+    )?;
+
+    // 0/
+    let z_melt = mesh.z_nozzle;
+    let alpha0: Vec<f64> = mesh
+        .cell_heights()
+        .iter()
+        .map(|&z| if z > z_melt { 1.0 } else { 0.0 })
+        .collect();
+    let initial_melt_volume = initial_melt_volume(scene);
+    let field = |class: &str, name: &str, dims: [i32; 7], internal: Value, bf: Dict| {
+        FoamFileWriter::new(class, name)
+            .location("0")
+            .banner(banner(name))
+            .body(
+                Dict::new()
+                    .entry("dimensions", Value::dimensions(dims))
+                    .blank()
+                    .entry("internalField", internal)
+                    .blank()
+                    .sub("boundaryField", bf),
+            )
+    };
+    let alpha_bf = Dict::new()
+        .sub(
+            "inlet",
+            patch("fixedValue").entry("value", Value::uniform(&[1.0])),
+        )
+        .sub("walls", patch("zeroGradient"))
+        .sub(
+            "vents",
+            patch("inletOutlet")
+                .entry("inletValue", Value::uniform(&[0.0]))
+                .entry("value", Value::uniform(&[0.0])),
+        );
+    write(
+        field(
+            "volScalarField",
+            "alpha.melt",
+            [0; 7],
+            Value::nonuniform_scalar(&alpha0),
+            alpha_bf,
+        ),
+        &out.join("0/alpha.melt"),
+    )?;
+    let zero3 = Value::uniform(&[0.0, 0.0, 0.0]);
+    let u_bf = Dict::new()
+        .sub(
+            "inlet",
+            patch("flowRateInletVelocity")
+                .entry("volumetricFlowRate", q)
+                .entry("value", zero3.clone()),
+        )
+        .sub("walls", patch("noSlip"))
+        .sub(
+            "vents",
+            patch("pressureInletOutletVelocity").entry("value", zero3.clone()),
+        );
+    write(
+        field("volVectorField", "U", [0, 1, -1, 0, 0, 0, 0], zero3, u_bf),
+        &out.join("0/U"),
+    )?;
+    let p_bf = Dict::new()
+        .sub(
+            "inlet",
+            patch("fixedFluxPressure").entry("value", Value::uniform(&[0.0])),
+        )
+        .sub(
+            "walls",
+            patch("fixedFluxPressure").entry("value", Value::uniform(&[0.0])),
+        )
+        .sub(
+            "vents",
+            patch("totalPressure")
+                .entry("p0", Value::uniform(&[0.0]))
+                .entry("value", Value::uniform(&[0.0])),
+        );
+    write(
+        field(
+            "volScalarField",
+            "p_rgh",
+            [1, -1, -2, 0, 0, 0, 0],
+            Value::uniform(&[0.0]),
+            p_bf,
+        ),
+        &out.join("0/p_rgh"),
+    )?;
+    let iso = [1.0 / 3.0, 0.0, 0.0, 1.0 / 3.0, 0.0, 1.0 / 3.0];
+    let a_bf = Dict::new()
+        .comment("quasi-isotropic melt from the screw chamber (paper Sect. 3.3.2)")
+        .sub(
+            "inlet",
+            patch("fixedValue").entry("value", Value::uniform(&iso)),
+        )
+        .sub("walls", patch("zeroGradient"))
+        .sub("vents", patch("zeroGradient"));
+    let _ = ValueKind::SymmTensor;
+    write(
+        field(
+            "volSymmTensorField",
+            "A",
+            [0; 7],
+            Value::uniform(&iso),
+            a_bf,
+        ),
+        &out.join("0/A"),
+    )?;
+
+    let record = PlateRecord {
+        resolution: case.resolution.name().into(),
+        n_cells: mesh.n_cells(),
+        cells_per_part: mesh
+            .cells_per_part()
+            .into_iter()
+            .map(|(p, n)| (p.name().to_string(), n))
+            .collect(),
+        speed_cm3_s: case.speed_cm3_s,
+        cavity_volume: cavity,
+        initial_melt_volume,
+        fill_time,
+        end_time,
+        write_interval,
+        model: spec.kind.name().into(),
+        params_source: case.params_source.clone(),
+        anisotropic: case.anisotropic,
+        nu_matrix: nu_m,
+        nu_implicit: nu_impl,
+        density: rho,
+        sets,
+    };
+    let mut text =
+        String::from("# What `foamfit prepare plate` wrote (read by tests and post-processing).\n");
+    text.push_str(
+        &toml::to_string_pretty(&record).map_err(|e| PlateError::Invalid(e.to_string()))?,
+    );
+    write_atomic(&out.join(RECORD_FILE), text.as_bytes()).map_err(io_err(out))?;
+    case.params
+        .save(
+            &out.join("params.toml"),
+            "Orientation model of this plate case",
+        )
+        .map_err(io_err(out))?;
+    write_atomic(
+        &out.join("scene.toml"),
+        toml::to_string_pretty(scene)
+            .map_err(|e| PlateError::Invalid(e.to_string()))?
+            .as_bytes(),
+    )
+    .map_err(io_err(out))?;
+    Ok(record)
+}
+
+/// Volume of the round parts upstream of the sprue (melt at t = 0), m^3. The blockMesh
+/// O-grid approximates each circle; this is the exact (cylinder/cone) volume.
+pub fn initial_melt_volume(s: &Scene) -> f64 {
+    let pi = std::f64::consts::PI;
+    let rn = s.nozzle.diameter / 2.0;
+    let rc = s.chamber.diameter / 2.0;
+    let bore = pi * rn * rn * s.nozzle.length;
+    let head = pi / 3.0 * s.nozzle.head_length * (rn * rn + rn * rc + rc * rc);
+    let chamber = pi * rc * rc * s.chamber.length;
+    (bore + head + chamber) * 1e-9
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_material_parses() {
+        let m = Material::default_material();
+        assert_eq!(m.fiber.volume_fraction, 0.1);
+        assert_eq!(m.melt.density, 1270.0);
+        let bad = DEFAULT_MATERIAL.replace("viscosity = 1000.0", "viscosity = -1");
+        assert!(Material::parse(&bad, Path::new("m.toml")).is_err());
+    }
+
+    #[test]
+    fn presets_resolve() {
+        let m = Material::default_material();
+        for p in [
+            ModelPreset::FtBay,
+            ModelPreset::FtFitted,
+            ModelPreset::ArdRscPt,
+            ModelPreset::ArdRscFitted,
+        ] {
+            let spec = p.params(&m).model_spec().unwrap();
+            assert!((spec.aspect_ratio - 15.42).abs() < 0.01);
+        }
+        let bay = ModelPreset::FtBay.params(&m).model_spec().unwrap();
+        assert!((bay.ci - 0.0038).abs() < 5e-5);
+    }
+
+    #[test]
+    fn stabilising_viscosity_exceeds_eta23() {
+        let nu = stabilising_nu(1.0, 0.1, 22.16);
+        let p = pipes_viscosities(1.0, 0.1, 22.16);
+        assert!(nu > p.eta23 && nu < p.eta11);
+    }
+}

@@ -1,0 +1,493 @@
+//! The plate's block structure: one conforming hexahedral blockMesh.
+//!
+//! Every block is a quadrilateral in the x1-x2 plane extruded along x3 between two
+//! levels (the quadrilateral may differ between the levels: cones). In-plane layout:
+//!
+//! * round parts (sprue, nozzle bore, nozzle head cone, screw chamber): an O-grid, a core
+//!   square of half-width 0.4 R with `n_around/4` cells per side and four ring blocks
+//!   with `n_ring` radial cells out to the circle of radius R;
+//! * plate: the same O-grid at the sprue's plate-end radius, four blocks from the circle
+//!   to the footprint square of half-width S, and eight blocks from the square to the
+//!   plate rim (a 3 x 3 arrangement without its centre).
+//!
+//! blockMesh numbers cells block by block, i fastest, then j, then k; with uniform
+//! spacing along x3 the height of every cell centre is therefore known without running
+//! blockMesh ([`PlateMesh::cell_heights`]).
+
+use std::collections::HashMap;
+use std::f64::consts::FRAC_PI_4;
+
+use super::scene::{MeshSpec, Scene};
+
+/// Where a block belongs (the blockMesh cell zone).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    Plate,
+    Sprue,
+    Nozzle,
+    Head,
+    Chamber,
+}
+
+impl Part {
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Plate => "plate",
+            Part::Sprue => "sprue",
+            Part::Nozzle => "nozzle",
+            Part::Head => "nozzleHead",
+            Part::Chamber => "chamber",
+        }
+    }
+}
+
+/// A hexahedral block: vertex indices in blockMesh order, cells along its local axes.
+#[derive(Debug, Clone)]
+pub struct Block {
+    pub v: [usize; 8],
+    pub n: [usize; 3],
+    pub part: Part,
+    pub z: (f64, f64),
+}
+
+/// Boundary patch of a face.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PatchKind {
+    Inlet,
+    Walls,
+    Vents,
+}
+
+impl PatchKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PatchKind::Inlet => "inlet",
+            PatchKind::Walls => "walls",
+            PatchKind::Vents => "vents",
+        }
+    }
+}
+
+/// The whole block structure.
+#[derive(Debug, Clone)]
+pub struct PlateMesh {
+    pub vertices: Vec<[f64; 3]>,
+    pub blocks: Vec<Block>,
+    /// `arc v0 v1 (mid)`.
+    pub arcs: Vec<(usize, usize, [f64; 3])>,
+    /// Boundary faces (vertex indices, outward order) per patch.
+    pub patches: Vec<(PatchKind, Vec<[usize; 4]>)>,
+    /// x3 of the inlet (top of the chamber).
+    pub z_top: f64,
+    /// x3 where the sprue meets the nozzle bore (melt above it at t = 0).
+    pub z_nozzle: f64,
+}
+
+#[derive(Default)]
+struct Pool {
+    pts: Vec<[f64; 3]>,
+    index: HashMap<[i64; 3], usize>,
+}
+
+impl Pool {
+    fn get(&mut self, p: [f64; 3]) -> usize {
+        let key = p.map(|c| (c * 1e6).round() as i64);
+        if let Some(&i) = self.index.get(&key) {
+            return i;
+        }
+        self.pts.push(p);
+        self.index.insert(key, self.pts.len() - 1);
+        self.pts.len() - 1
+    }
+}
+
+type P2 = [f64; 2];
+
+/// One planar quadrilateral with its cell counts along edges 0-1 and 0-3.
+#[derive(Debug, Clone, Copy)]
+struct Quad {
+    p: [P2; 4],
+    n01: usize,
+    n03: usize,
+}
+
+fn signed_area(p: &[P2; 4]) -> f64 {
+    let mut a = 0.0;
+    for i in 0..4 {
+        let (x0, y0) = (p[i][0], p[i][1]);
+        let (x1, y1) = (p[(i + 1) % 4][0], p[(i + 1) % 4][1]);
+        a += x0 * y1 - x1 * y0;
+    }
+    a / 2.0
+}
+
+/// Angle of the k-th circle vertex (45, 135, 225, 315 degrees).
+fn theta(k: usize) -> f64 {
+    FRAC_PI_4 * (2 * k + 1) as f64
+}
+
+fn circle_pt(r: f64, k: usize) -> P2 {
+    [r * theta(k % 4).cos(), r * theta(k % 4).sin()]
+}
+
+/// The O-grid of a circle of radius `r`: core plus four ring blocks.
+fn o_grid(r: f64, nq: usize, nr: usize) -> Vec<Quad> {
+    let a = 0.4 * r;
+    let c = |k: usize| {
+        let t = theta(k % 4);
+        [a * t.cos().signum(), a * t.sin().signum()]
+    };
+    let mut q = vec![Quad {
+        p: [c(0), c(1), c(2), c(3)],
+        n01: nq,
+        n03: nq,
+    }];
+    for k in 0..4 {
+        q.push(Quad {
+            p: [c(k), circle_pt(r, k), circle_pt(r, k + 1), c(k + 1)],
+            n01: nr,
+            n03: nq,
+        });
+    }
+    q
+}
+
+/// Per-level geometry of the round parts: (x3, radius).
+/// Levels `(x3, radius)` and, between consecutive levels, `(cells along, part)`.
+type Stack = (Vec<(f64, f64)>, Vec<(usize, Part)>);
+
+fn stack_levels(s: &Scene, spec: &MeshSpec) -> Stack {
+    let z1 = s.sprue.length;
+    let z2 = z1 + s.nozzle.length;
+    let z3 = z2 + s.nozzle.head_length;
+    let z4 = z3 + s.chamber.length;
+    let along = spec.n_along_sprue_nozzle.max(2) as f64;
+    let n_sprue =
+        ((along * s.sprue.length / (s.sprue.length + s.nozzle.length)).round() as usize).max(1);
+    let n_nozzle =
+        (spec.n_along_sprue_nozzle.max(2) - n_sprue.min(spec.n_along_sprue_nozzle - 1)).max(1);
+    let n_head = ((s.nozzle.head_length / spec.dz_chamber).round() as usize).max(1);
+    let n_chamber = ((s.chamber.length / spec.dz_chamber).round() as usize).max(1);
+    (
+        vec![
+            (0.0, s.sprue.diameter_plate / 2.0),
+            (z1, s.sprue.diameter_nozzle / 2.0),
+            (z2, s.nozzle.diameter / 2.0),
+            (z3, s.chamber.diameter / 2.0),
+            (z4, s.chamber.diameter / 2.0),
+        ],
+        vec![
+            (n_sprue, Part::Sprue),
+            (n_nozzle, Part::Nozzle),
+            (n_head, Part::Head),
+            (n_chamber, Part::Chamber),
+        ],
+    )
+}
+
+/// Plate in-plane quads (the O-grid at the sprue foot, the footprint ring, the rim).
+fn plate_quads(s: &Scene, spec: &MeshSpec) -> Vec<Quad> {
+    let nq = spec.n_around / 4;
+    let r = s.sprue.diameter_plate / 2.0;
+    let sq = s.plate.footprint;
+    let (l1, l2) = (s.plate.length / 2.0, s.plate.width / 2.0);
+    let mut q = o_grid(r, nq, spec.n_ring);
+    // Circle to footprint square: radial cells close to the in-plane size.
+    let n_foot = (((sq - r) / spec.dx.min(spec.dy)).round() as usize).max(1);
+    let corner = |k: usize| {
+        let t = theta(k % 4);
+        [sq * t.cos().signum(), sq * t.sin().signum()]
+    };
+    for k in 0..4 {
+        q.push(Quad {
+            p: [
+                circle_pt(r, k),
+                corner(k),
+                corner(k + 1),
+                circle_pt(r, k + 1),
+            ],
+            n01: n_foot,
+            n03: nq,
+        });
+    }
+    let n1 = (((l1 - sq) / spec.dx).round() as usize).max(1);
+    let n2 = (((l2 - sq) / spec.dy).round() as usize).max(1);
+    let xs = [-l1, -sq, sq, l1];
+    let ys = [-l2, -sq, sq, l2];
+    let nx = [n1, nq, n1];
+    let ny = [n2, nq, n2];
+    for j in 0..3 {
+        for i in 0..3 {
+            if i == 1 && j == 1 {
+                continue;
+            }
+            q.push(Quad {
+                p: [
+                    [xs[i], ys[j]],
+                    [xs[i + 1], ys[j]],
+                    [xs[i + 1], ys[j + 1]],
+                    [xs[i], ys[j + 1]],
+                ],
+                n01: nx[i],
+                n03: ny[j],
+            });
+        }
+    }
+    q
+}
+
+/// Hex faces in OpenFOAM's outward order.
+const HEX_FACES: [[usize; 4]; 6] = [
+    [0, 4, 7, 3],
+    [1, 2, 6, 5],
+    [0, 1, 5, 4],
+    [3, 7, 6, 2],
+    [0, 3, 2, 1],
+    [4, 5, 6, 7],
+];
+
+impl PlateMesh {
+    /// The block structure of `scene` at resolution `spec`.
+    pub fn build(scene: &Scene, spec: &MeshSpec) -> PlateMesh {
+        let mut pool = Pool::default();
+        let mut blocks = Vec::new();
+        let mut arcs: Vec<(usize, usize, [f64; 3])> = Vec::new();
+        let mut arc_seen = std::collections::HashSet::new();
+        let nq = spec.n_around / 4;
+
+        let mut add_block =
+            |pool: &mut Pool, lo: &Quad, hi: &Quad, z: (f64, f64), nz: usize, part: Part| {
+                let (mut plo, mut phi, mut n01, mut n03) = (lo.p, hi.p, lo.n01, lo.n03);
+                if signed_area(&plo) < 0.0 {
+                    plo = [plo[0], plo[3], plo[2], plo[1]];
+                    phi = [phi[0], phi[3], phi[2], phi[1]];
+                    std::mem::swap(&mut n01, &mut n03);
+                }
+                let mut v = [0usize; 8];
+                for i in 0..4 {
+                    v[i] = pool.get([plo[i][0], plo[i][1], z.0]);
+                    v[i + 4] = pool.get([phi[i][0], phi[i][1], z.1]);
+                }
+                blocks.push(Block {
+                    v,
+                    n: [n01, n03, nz],
+                    part,
+                    z,
+                });
+            };
+
+        let r_plate = scene.sprue.diameter_plate / 2.0;
+        let h = scene.plate.thickness;
+        // Plate: one layer of blocks through the thickness.
+        for q in plate_quads(scene, spec) {
+            add_block(&mut pool, &q, &q, (-h, 0.0), spec.n_thickness, Part::Plate);
+        }
+        // Round parts, level by level.
+        let (levels, layers) = stack_levels(scene, spec);
+        for (i, &(n, part)) in layers.iter().enumerate() {
+            let (z0, r0) = levels[i];
+            let (z1, r1) = levels[i + 1];
+            let lo = o_grid(r0, nq, spec.n_ring);
+            let hi = o_grid(r1, nq, spec.n_ring);
+            for (a, b) in lo.iter().zip(hi.iter()) {
+                add_block(&mut pool, a, b, (z0, z1), n, part);
+            }
+        }
+        // Arcs on every circle: plate bottom and top, and every stack level.
+        let mut circles = vec![(-h, r_plate)];
+        circles.extend(levels.iter().copied());
+        for (z, r) in circles {
+            for k in 0..4 {
+                let a = circle_pt(r, k);
+                let b = circle_pt(r, k + 1);
+                let ia = pool.get([a[0], a[1], z]);
+                let ib = pool.get([b[0], b[1], z]);
+                let t = theta(k) + FRAC_PI_4;
+                if arc_seen.insert((ia.min(ib), ia.max(ib))) {
+                    arcs.push((ia, ib, [r * t.cos(), r * t.sin(), z]));
+                }
+            }
+        }
+
+        let z_top = levels.last().map(|l| l.0).unwrap_or(0.0);
+        let z_nozzle = scene.sprue.length;
+        // Boundary faces: block faces that occur once.
+        let mut count: HashMap<[usize; 4], (usize, [usize; 4])> = HashMap::new();
+        for b in &blocks {
+            for f in HEX_FACES {
+                let face = f.map(|i| b.v[i]);
+                let mut key = face;
+                key.sort_unstable();
+                count.entry(key).or_insert((0, face)).0 += 1;
+            }
+        }
+        let (l1, l2) = (scene.plate.length / 2.0, scene.plate.width / 2.0);
+        let pts = &pool.pts;
+        let mut faces: Vec<[usize; 4]> = count
+            .into_values()
+            .filter(|(c, _)| *c == 1)
+            .map(|(_, f)| f)
+            .collect();
+        faces.sort_unstable();
+        let mut inlet = Vec::new();
+        let mut walls = Vec::new();
+        let mut vents = Vec::new();
+        let eps = 1e-9;
+        for f in faces {
+            let all = |pred: &dyn Fn(&[f64; 3]) -> bool| f.iter().all(|&i| pred(&pts[i]));
+            if all(&|p| (p[2] - z_top).abs() < eps) {
+                inlet.push(f);
+            } else if all(&|p| (p[0].abs() - l1).abs() < eps)
+                || all(&|p| (p[1].abs() - l2).abs() < eps)
+            {
+                vents.push(f);
+            } else {
+                walls.push(f);
+            }
+        }
+        PlateMesh {
+            vertices: pool.pts,
+            blocks,
+            arcs,
+            patches: vec![
+                (PatchKind::Inlet, inlet),
+                (PatchKind::Walls, walls),
+                (PatchKind::Vents, vents),
+            ],
+            z_top,
+            z_nozzle,
+        }
+    }
+
+    /// Number of cells blockMesh will make.
+    pub fn n_cells(&self) -> usize {
+        self.blocks.iter().map(|b| b.n[0] * b.n[1] * b.n[2]).sum()
+    }
+
+    /// Cells per part.
+    pub fn cells_per_part(&self) -> Vec<(Part, usize)> {
+        let mut out: Vec<(Part, usize)> = Vec::new();
+        for b in &self.blocks {
+            let n = b.n[0] * b.n[1] * b.n[2];
+            match out.iter_mut().find(|(p, _)| *p == b.part) {
+                Some(e) => e.1 += n,
+                None => out.push((b.part, n)),
+            }
+        }
+        out
+    }
+
+    /// x3 of every cell centre, in blockMesh's cell order.
+    pub fn cell_heights(&self) -> Vec<f64> {
+        let mut z = Vec::with_capacity(self.n_cells());
+        for b in &self.blocks {
+            let dz = (b.z.1 - b.z.0) / b.n[2] as f64;
+            for k in 0..b.n[2] {
+                let zc = b.z.0 + (k as f64 + 0.5) * dz;
+                z.extend(std::iter::repeat_n(zc, b.n[0] * b.n[1]));
+            }
+        }
+        z
+    }
+
+    /// The part of every cell, in blockMesh's cell order.
+    pub fn cell_parts(&self) -> Vec<Part> {
+        let mut out = Vec::with_capacity(self.n_cells());
+        for b in &self.blocks {
+            out.extend(std::iter::repeat_n(b.part, b.n[0] * b.n[1] * b.n[2]));
+        }
+        out
+    }
+
+    /// The blockMeshDict body (lengths in mm, `scale 0.001`).
+    pub fn block_mesh_dict(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let _ = writeln!(s, "scale   0.001;  // lengths below in mm\n");
+        let _ = writeln!(s, "vertices\n(");
+        for (i, p) in self.vertices.iter().enumerate() {
+            let _ = writeln!(s, "    ({} {} {})  // {i}", fmt(p[0]), fmt(p[1]), fmt(p[2]));
+        }
+        let _ = writeln!(s, ");\n\nblocks\n(");
+        for b in &self.blocks {
+            let v: Vec<String> = b.v.iter().map(|i| i.to_string()).collect();
+            let _ = writeln!(
+                s,
+                "    hex ({}) {} ({} {} {}) simpleGrading (1 1 1)",
+                v.join(" "),
+                b.part.name(),
+                b.n[0],
+                b.n[1],
+                b.n[2]
+            );
+        }
+        let _ = writeln!(s, ");\n\nedges\n(");
+        for (a, b, m) in &self.arcs {
+            let _ = writeln!(
+                s,
+                "    arc {a} {b} ({} {} {})",
+                fmt(m[0]),
+                fmt(m[1]),
+                fmt(m[2])
+            );
+        }
+        let _ = writeln!(s, ");\n\nboundary\n(");
+        for (kind, faces) in &self.patches {
+            let ty = match kind {
+                PatchKind::Walls => "wall",
+                _ => "patch",
+            };
+            let _ = writeln!(
+                s,
+                "    {}\n    {{\n        type {ty};\n        faces\n        (",
+                kind.name()
+            );
+            for f in faces {
+                let _ = writeln!(s, "            ({} {} {} {})", f[0], f[1], f[2], f[3]);
+            }
+            let _ = writeln!(s, "        );\n    }}");
+        }
+        let _ = writeln!(s, ");\n\nmergePatchPairs\n(\n);");
+        s
+    }
+}
+
+/// Shortest text that reads back to the same double, `-0` as `0`.
+fn fmt(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::scene::Resolution;
+    use super::*;
+
+    #[test]
+    fn blocks_are_right_handed_and_faces_match() {
+        let scene = Scene::default();
+        for res in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+            let m = PlateMesh::build(&scene, &res.spec());
+            // Positive volume: bottom quad counter-clockwise seen from +x3, top above.
+            for b in &m.blocks {
+                let p: Vec<[f64; 3]> = b.v.iter().map(|&i| m.vertices[i]).collect();
+                let q = [
+                    [p[0][0], p[0][1]],
+                    [p[1][0], p[1][1]],
+                    [p[2][0], p[2][1]],
+                    [p[3][0], p[3][1]],
+                ];
+                assert!(signed_area(&q) > 0.0);
+                assert!(p[4][2] > p[0][2]);
+            }
+            let n_faces: usize = m.patches.iter().map(|(_, f)| f.len()).sum();
+            let inlet = &m.patches[0].1;
+            assert_eq!(inlet.len(), 5);
+            assert!(n_faces > 5);
+            assert_eq!(m.cell_heights().len(), m.n_cells());
+        }
+    }
+}

@@ -1,0 +1,295 @@
+//! The plate scene file (`of-cases/scenes/plate.toml`) and the mesh resolution presets.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use super::PlateError;
+
+/// The scene format version.
+pub const SCENE_FORMAT: u32 = 1;
+
+/// The scene file shipped with foamfit (the documented defaults).
+pub const DEFAULT_SCENE: &str = include_str!("../../../of-cases/scenes/plate.toml");
+
+/// Plate, sprue, nozzle, chamber and sampling positions; lengths in mm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub format: u32,
+    pub plate: PlateGeom,
+    pub sprue: SprueGeom,
+    pub nozzle: NozzleGeom,
+    pub chamber: ChamberGeom,
+    pub sampling: Sampling,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateGeom {
+    pub length: f64,
+    pub width: f64,
+    pub thickness: f64,
+    pub footprint: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SprueGeom {
+    pub length: f64,
+    pub diameter_nozzle: f64,
+    pub diameter_plate: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NozzleGeom {
+    pub length: f64,
+    pub diameter: f64,
+    pub head_length: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChamberGeom {
+    pub diameter: f64,
+    pub length: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sampling {
+    pub ct1: [f64; 2],
+    pub ct2: [f64; 2],
+    pub flow_path_step: f64,
+    pub n_times: usize,
+    pub fill_margin: f64,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        // The shipped file is checked by a unit test; fall back to the same numbers.
+        Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap_or(Scene {
+            format: SCENE_FORMAT,
+            plate: PlateGeom {
+                length: 480.0,
+                width: 120.0,
+                thickness: 1.98,
+                footprint: 12.0,
+            },
+            sprue: SprueGeom {
+                length: 60.0,
+                diameter_nozzle: 9.0,
+                diameter_plate: 15.5,
+            },
+            nozzle: NozzleGeom {
+                length: 30.0,
+                diameter: 9.0,
+                head_length: 20.0,
+            },
+            chamber: ChamberGeom {
+                diameter: 60.0,
+                length: 30.0,
+            },
+            sampling: Sampling {
+                ct1: [138.0, 0.0],
+                ct2: [216.0, 0.0],
+                flow_path_step: 1.0,
+                n_times: 5,
+                fill_margin: 0.03,
+            },
+        })
+    }
+}
+
+impl Scene {
+    pub fn load(path: &Path) -> Result<Scene, PlateError> {
+        let text = std::fs::read_to_string(path).map_err(|source| PlateError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scene::parse(&text, path)
+    }
+
+    pub fn parse(text: &str, origin: &Path) -> Result<Scene, PlateError> {
+        let s: Scene = toml::from_str(text).map_err(|e| PlateError::Scene {
+            path: origin.to_path_buf(),
+            message: e.to_string().trim_end().replace('\n', " | "),
+        })?;
+        s.validate().map_err(|message| PlateError::Scene {
+            path: origin.to_path_buf(),
+            message,
+        })?;
+        Ok(s)
+    }
+
+    /// Checks that the geometry is consistent (all lengths positive, the sprue foot inside
+    /// its footprint block, the footprint and the CT positions inside the plate).
+    pub fn validate(&self) -> Result<(), String> {
+        if self.format != SCENE_FORMAT {
+            return Err(format!(
+                "format: this foamfit reads scene format {SCENE_FORMAT}, the file has {}",
+                self.format
+            ));
+        }
+        let pos = [
+            ("plate.length", self.plate.length),
+            ("plate.width", self.plate.width),
+            ("plate.thickness", self.plate.thickness),
+            ("plate.footprint", self.plate.footprint),
+            ("sprue.length", self.sprue.length),
+            ("sprue.diameter_nozzle", self.sprue.diameter_nozzle),
+            ("sprue.diameter_plate", self.sprue.diameter_plate),
+            ("nozzle.length", self.nozzle.length),
+            ("nozzle.diameter", self.nozzle.diameter),
+            ("nozzle.head_length", self.nozzle.head_length),
+            ("chamber.diameter", self.chamber.diameter),
+            ("chamber.length", self.chamber.length),
+            ("sampling.flow_path_step", self.sampling.flow_path_step),
+        ];
+        for (name, v) in pos {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name}: must be a positive length in mm, got {v}"));
+            }
+        }
+        let r_plate = self.sprue.diameter_plate / 2.0;
+        let s = self.plate.footprint;
+        // The circle's 45-degree vertices must lie well inside the square corner.
+        if s <= r_plate * 1.05 {
+            return Err(format!(
+                "plate.footprint ({s}) must exceed the sprue's plate-end radius ({r_plate}) by 5 %"
+            ));
+        }
+        if s >= self.plate.length / 2.0 * 0.95 || s >= self.plate.width / 2.0 * 0.95 {
+            return Err("plate.footprint: must be well inside the plate".into());
+        }
+        for (name, ct) in [
+            ("sampling.ct1", self.sampling.ct1),
+            ("sampling.ct2", self.sampling.ct2),
+        ] {
+            if !(ct[0].is_finite() && ct[1].is_finite())
+                || ct[0].abs() >= self.plate.length / 2.0
+                || ct[1].abs() >= self.plate.width / 2.0
+            {
+                return Err(format!(
+                    "{name}: ({}, {}) is not inside the plate",
+                    ct[0], ct[1]
+                ));
+            }
+        }
+        if self.sampling.n_times == 0 || self.sampling.n_times > 1000 {
+            return Err("sampling.n_times: must be in 1..=1000".into());
+        }
+        if !(self.sampling.fill_margin.is_finite()
+            && (0.0..=1.0).contains(&self.sampling.fill_margin))
+        {
+            return Err("sampling.fill_margin: must be in [0, 1]".into());
+        }
+        Ok(())
+    }
+
+    /// Cavity volume (sprue cone + plate) in mm^3: what the melt has to fill.
+    pub fn cavity_volume(&self) -> f64 {
+        let (r1, r2) = (
+            self.sprue.diameter_nozzle / 2.0,
+            self.sprue.diameter_plate / 2.0,
+        );
+        let cone = std::f64::consts::PI / 3.0 * self.sprue.length * (r1 * r1 + r1 * r2 + r2 * r2);
+        cone + self.plate.length * self.plate.width * self.plate.thickness
+    }
+}
+
+/// Mesh resolution presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Resolution {
+    Coarse,
+    Medium,
+    Paper,
+}
+
+impl Resolution {
+    pub fn name(self) -> &'static str {
+        match self {
+            Resolution::Coarse => "coarse",
+            Resolution::Medium => "medium",
+            Resolution::Paper => "paper",
+        }
+    }
+
+    /// The cell counts and sizes of the preset.
+    pub fn spec(self) -> MeshSpec {
+        match self {
+            // Paper Sect. 3.3.2: plate 2.3 mm x 1.75 mm x 11 across; sprue and nozzle 32
+            // around, 24 across (8 core + 2 x 8 ring), 140 along; chamber cells 1.57 mm
+            // along. One conforming hex mesh keeps the 32-around O-grid in the chamber too
+            // (the paper's chamber has 64 around and 72 radial).
+            Resolution::Paper => MeshSpec {
+                n_around: 32,
+                n_ring: 8,
+                n_thickness: 11,
+                dx: 2.3,
+                dy: 1.75,
+                n_along_sprue_nozzle: 140,
+                dz_chamber: 1.57,
+            },
+            Resolution::Medium => MeshSpec {
+                n_around: 16,
+                n_ring: 4,
+                n_thickness: 7,
+                dx: 4.6,
+                dy: 3.5,
+                n_along_sprue_nozzle: 45,
+                dz_chamber: 4.0,
+            },
+            Resolution::Coarse => MeshSpec {
+                n_around: 16,
+                n_ring: 3,
+                n_thickness: 5,
+                dx: 8.0,
+                dy: 6.0,
+                n_along_sprue_nozzle: 18,
+                dz_chamber: 8.0,
+            },
+        }
+    }
+}
+
+/// Per-part resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshSpec {
+    /// Cells around the round parts (a multiple of 4: core n/4 x n/4).
+    pub n_around: usize,
+    /// Radial cells of the O-grid ring between core square and circle.
+    pub n_ring: usize,
+    /// Cells across the plate thickness (odd: a cell centre on the midplane).
+    pub n_thickness: usize,
+    /// Target in-plane cell sizes of the plate in mm.
+    pub dx: f64,
+    pub dy: f64,
+    /// Cells along the sprue and nozzle bore together (split by length).
+    pub n_along_sprue_nozzle: usize,
+    /// Cell size along x3 in the nozzle head cone and the chamber, in mm.
+    pub dz_chamber: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_scene_parses() {
+        let s = Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap();
+        assert_eq!(s.sprue.diameter_plate, 15.5);
+        assert_eq!(s, Scene::default());
+    }
+
+    #[test]
+    fn bad_scene_is_an_error() {
+        let bad = DEFAULT_SCENE.replace("thickness = 1.98", "thickness = -1");
+        let e = Scene::parse(&bad, Path::new("x.toml")).unwrap_err();
+        assert!(e.to_string().contains("plate.thickness"), "{e}");
+        let bad = DEFAULT_SCENE.replace("ct2 = [216.0, 0.0]", "ct2 = [316.0, 0.0]");
+        assert!(Scene::parse(&bad, Path::new("x.toml")).is_err());
+        assert!(Scene::parse("format = 1", Path::new("x.toml")).is_err());
+    }
+}

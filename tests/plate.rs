@@ -1,0 +1,94 @@
+//! The plate scene (paper Sect. 3.3.2): mesh, case and a short real OpenFOAM run.
+//!
+//! Tests that need OpenFOAM or the plugin skip (with a message) when they are missing,
+//! except with `CI=true`, where a missing OpenFOAM or plugin is a failure.
+
+use foamfit::openfoam::plate::{
+    find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene,
+};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn in_ci() -> bool {
+    std::env::var("CI").map(|v| v == "true").unwrap_or(false)
+}
+
+fn have_openfoam() -> bool {
+    let ok = Path::new("/usr/bin/blockMesh").is_file() && Path::new("/usr/share/openfoam").is_dir();
+    if !ok {
+        assert!(
+            !in_ci(),
+            "CI=true but OpenFOAM (blockMesh, /usr/share/openfoam) is missing"
+        );
+        eprintln!("skipped: OpenFOAM not installed");
+    }
+    ok
+}
+
+fn plugin() -> Option<PathBuf> {
+    let p = find_plugin();
+    if p.is_none() {
+        assert!(
+            !in_ci(),
+            "CI=true but the plugin library is missing (scripts/build-plugin.sh)"
+        );
+        eprintln!("skipped: plugin not built");
+    }
+    p
+}
+
+fn foam(case: &Path, args: &[&str]) -> String {
+    let out = Command::new(args[0])
+        .args(&args[1..])
+        .arg("-case")
+        .arg(case)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .expect("run OpenFOAM tool");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    std::fs::write(case.join(format!("log.{}", args[0])), &text).unwrap();
+    assert!(
+        out.status.success(),
+        "{} failed:\n{}\n{}",
+        args[0],
+        text,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text
+}
+
+fn case(res: Resolution, fill_fraction: f64, plugin: Option<PathBuf>) -> PlateCase {
+    let material = Material::default_material();
+    PlateCase {
+        scene: Scene::default(),
+        resolution: res,
+        params: ModelPreset::FtBay.params(&material),
+        material,
+        params_source: "preset ft-bay".into(),
+        speed_cm3_s: 50.0,
+        fill_fraction,
+        plugin,
+        anisotropic: true,
+    }
+}
+
+#[test]
+fn coarse_mesh_passes_checkmesh() {
+    if !have_openfoam() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let Some(lib) = plugin() else { return };
+    let rec =
+        write_plate_case(&case(Resolution::Coarse, 1.0, Some(lib)), dir.path(), false).unwrap();
+    let bm = foam(dir.path(), &["blockMesh"]);
+    assert!(!bm.contains("Warning"), "{bm}");
+    let cm = foam(dir.path(), &["checkMesh"]);
+    assert!(cm.contains("Mesh OK."), "{cm}");
+    let cells: usize = cm
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("cells:"))
+        .and_then(|v| v.trim().parse().ok())
+        .expect("checkMesh reports the cell count");
+    assert_eq!(cells, rec.n_cells);
+}
