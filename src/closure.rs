@@ -29,6 +29,14 @@ pub trait Closure: Send + Sync {
     fn fully_symmetric(&self) -> bool {
         true
     }
+    /// `A4(A):B` for each `B` in `bs`, written to the same position of `out`. The models
+    /// only ever need these contractions; closures may compute them without forming `A4`.
+    fn contract(&self, a: &SymTensor, bs: &[SymTensor], out: &mut [SymTensor]) {
+        let a4 = self.a4(a);
+        for (b, o) in bs.iter().zip(out.iter_mut()) {
+            *o = a4.ddot(b);
+        }
+    }
 }
 
 /// The closures foamfit knows, by name.
@@ -302,6 +310,35 @@ impl Closure for Ibof5 {
     fn name(&self) -> &'static str {
         "ibof5"
     }
+    /// Direct contraction with `Sym(X Y):B = (X (Y:B) + Y (X:B) + 2 (X.B.Y + Y.B.X))/6`
+    /// for the six dyads, about three times cheaper than forming `A4` (same result to
+    /// roundoff, tested).
+    fn contract(&self, a: &SymTensor, bs: &[SymTensor], out: &mut [SymTensor]) {
+        let [b1, b2, b3, b4, b5, b6] = ibof5_betas(a.second_invariant(), a.determinant());
+        let am = a.to_matrix();
+        let a2 = am * am;
+        let id = nalgebra::Matrix3::<f64>::identity();
+        let ddot = |x: &nalgebra::Matrix3<f64>, y: &nalgebra::Matrix3<f64>| x.dot(y);
+        for (b, o) in bs.iter().zip(out.iter_mut()) {
+            let bm = b.to_matrix();
+            let tr_b = bm.trace();
+            let a_b = ddot(&am, &bm);
+            let a2_b = ddot(&a2, &bm);
+            let ab = am * bm;
+            let a2b = a2 * bm;
+            let aba = ab * am;
+            let aba2 = ab * a2;
+            let a2ba2 = a2b * a2;
+            // (X.B.Y + Y.B.X) for the mixed dyads; X.B.Y is the transpose of Y.B.X.
+            let m = (id * (2.0 * tr_b) + bm * 4.0) * b1
+                + (id * a_b + am * tr_b + (ab + ab.transpose()) * 2.0) * b2
+                + (am * (2.0 * a_b) + aba * 4.0) * b3
+                + (id * a2_b + a2 * tr_b + (a2b + a2b.transpose()) * 2.0) * b4
+                + (am * a2_b + a2 * a_b + (aba2 + aba2.transpose()) * 2.0) * b5
+                + (a2 * (2.0 * a2_b) + a2ba2 * 4.0) * b6;
+            *o = SymTensor::from_matrix_sym(&(m / 6.0));
+        }
+    }
     fn a4(&self, a: &SymTensor) -> Tensor4 {
         let [b1, b2, b3, b4, b5, b6] = ibof5_betas(a.second_invariant(), a.determinant());
         let m = full(a);
@@ -446,6 +483,22 @@ mod tests {
             v.push(a.scale(1.0 / wsum));
         }
         v
+    }
+
+    #[test]
+    fn direct_contraction_equals_formed_tensor() {
+        let bs = [
+            SymTensor([0.0, 0.5, 0.0, 0.0, 0.2, -0.1]),
+            SymTensor([1.0, -0.3, 0.2, 0.4, 0.1, 0.7]),
+        ];
+        for a in sample_states() {
+            let mut out = [SymTensor::default(); 2];
+            Ibof5.contract(&a, &bs, &mut out);
+            let a4 = Ibof5.a4(&a);
+            for (b, o) in bs.iter().zip(out.iter()) {
+                assert!(o.max_abs_diff(&a4.ddot(b)) < 1e-13, "{a:?}");
+            }
+        }
     }
 
     #[test]

@@ -71,6 +71,26 @@ pub fn closure_a4(closure: &dyn Closure, a: &SymTensor) -> crate::tensor::Tensor
     }
 }
 
+/// `A4(A):B` for each `B`, with the closure evaluated homogeneously as in [`closure_a4`].
+#[inline]
+pub fn closure_contract<const N: usize>(
+    closure: &dyn Closure,
+    a: &SymTensor,
+    bs: &[SymTensor; N],
+) -> [SymTensor; N] {
+    let mut out = [SymTensor::default(); N];
+    let t = a.trace();
+    if t > 0.0 && t != 1.0 {
+        closure.contract(&a.scale(1.0 / t), bs, &mut out);
+        for o in out.iter_mut() {
+            *o = o.scale(t);
+        }
+    } else {
+        closure.contract(a, bs, &mut out);
+    }
+    out
+}
+
 /// `M.A + (M.A)^T` for a general 3x3 `M` and symmetric `A`, which is `W.A - A.W` for an
 /// antisymmetric `W` and `D.A + A.D` for a symmetric `D`.
 #[inline]
@@ -135,7 +155,7 @@ impl OrientationModel for Jeffery {
         "jeffery"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure_a4(closure, a).ddot(flow.d());
+        let [a4d] = closure_contract(closure, a, &[*flow.d()]);
         jeffery_with(a, flow, self.xi, &a4d)
     }
 }
@@ -152,7 +172,7 @@ impl OrientationModel for FolgarTucker {
         "ft"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure_a4(closure, a).ddot(flow.d());
+        let [a4d] = closure_contract(closure, a, &[*flow.d()]);
         let jeff = jeffery_with(a, flow, self.xi, &a4d);
         let gd = flow.shear_rate();
         if gd < NO_FLOW_SHEAR_RATE {
@@ -178,7 +198,7 @@ impl OrientationModel for Rsc {
         "rsc"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4d = closure_a4(closure, a).ddot(flow.d());
+        let [a4d] = closure_contract(closure, a, &[*flow.d()]);
         let e = symmetric_eigen(a);
         let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
         let jeff = jeffery_with(a, flow, self.xi, &q);
@@ -221,16 +241,18 @@ impl OrientationModel for ArdRsc {
         "ard-rsc"
     }
     fn rate(&self, a: &SymTensor, flow: &VelocityGradient, closure: &dyn Closure) -> SymTensor {
-        let a4 = closure_a4(closure, a);
         let e = symmetric_eigen(a);
-        let a4d = a4.ddot(flow.d());
-        let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
-        let jeff = jeffery_with(a, flow, self.xi, &q);
         let gd = flow.shear_rate();
         if gd < NO_FLOW_SHEAR_RATE {
-            return jeff;
+            let [a4d] = closure_contract(closure, a, &[*flow.d()]);
+            let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
+            return jeffery_with(a, flow, self.xi, &q);
         }
         let c = self.diffusion_tensor(a, flow);
+        // One closure evaluation for both contractions, A4:D and A4:C.
+        let [a4d, a4c] = closure_contract(closure, a, &[*flow.d(), c]);
+        let q = rsc_term(&e, &a4d, flow.d(), self.kappa);
+        let jeff = jeffery_with(a, flow, self.xi, &q);
         let k1 = 1.0 - self.kappa;
         // 2[C - (1-kappa) M4:C]
         let t1 = c
@@ -241,7 +263,6 @@ impl OrientationModel for ArdRsc {
         // -5 (C.A + A.C)
         let t3 = product_plus_transpose(&c.to_matrix(), a).scale(-5.0);
         // 10 [A4 + (1-kappa)(L4 - M4:A4)]:C
-        let a4c = a4.ddot(&c);
         let t4 = rsc_term(&e, &a4c, &c, self.kappa).scale(10.0);
         let diffusion = t1.add(&t2).add(&t3).add(&t4).scale(gd);
         jeff.add(&diffusion)
