@@ -449,24 +449,39 @@ impl Position {
     }
 }
 
-/// Scene metadata a case may carry in [`SCENE_FILE`]. Every key is optional; they are
-/// looked up at the top level of the TOML file and in its first-level tables:
-/// `ct1_mm = [x1, x2]`, `ct2_mm = [x1, x2]`, `sprue_side = "min" | "max"`,
-/// `sprue_surface_x3_mm = x3` (mm, the `x3` of the sprue-side surface).
+/// Scene metadata of a case ([`read_scene`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
+    /// CT1 `(x1, x2)`, mm.
     pub ct1_mm: Option<[f64; 2]>,
+    /// CT2 `(x1, x2)`, mm.
     pub ct2_mm: Option<[f64; 2]>,
     pub sprue_side: Option<SprueSide>,
+    /// `x3` of the sprue-side surface, mm.
     pub sprue_surface_x3_mm: Option<f64>,
 }
 
-/// Reads `case/constant/foamfitScene.toml`; the default (all `None`) when it is absent.
+/// The scene file `foamfit prepare plate` copies into a plate case.
+pub const PLATE_SCENE_FILE: &str = "scene.toml";
+
+/// Reads a case's scene metadata, all `None` when it carries none:
+/// * [`SCENE_FILE`] (`constant/foamfitScene.toml`), keys at the top level or in a
+///   first-level table, all optional: `ct1_mm = [x1, x2]`, `ct2_mm = [x1, x2]`,
+///   `sprue_side = "min" | "max"`, `sprue_surface_x3_mm = x3`;
+/// * else [`PLATE_SCENE_FILE`] (`scene.toml`, the plate scene of `foamfit prepare
+///   plate`, lengths in mm): `[sampling] ct1`, `ct2`; a `[plate]` table means the plate
+///   convention, sprue-side surface at `x3 = 0` with the plate below it (`sprue_side =
+///   max`, `sprue_surface_x3_mm = 0`).
 pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
-    let path = case.join(SCENE_FILE);
-    if !path.exists() {
+    let generic = case.join(SCENE_FILE);
+    let plate = case.join(PLATE_SCENE_FILE);
+    let (path, is_plate) = if generic.exists() {
+        (generic, false)
+    } else if plate.exists() {
+        (plate, true)
+    } else {
         return Ok(Scene::default());
-    }
+    };
     let text = std::fs::read_to_string(&path).map_err(|err| CompareError::Io {
         path: path.clone(),
         err,
@@ -477,6 +492,12 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
     };
     let root: toml::Table = text.parse().map_err(|e| bad(format!("not TOML: {e}")))?;
     let find = |key: &str| -> Option<&toml::Value> {
+        if is_plate {
+            return root
+                .get("sampling")
+                .and_then(|v| v.as_table())
+                .and_then(|t| t.get(key));
+        }
         root.get(key).or_else(|| {
             root.values()
                 .filter_map(|v| v.as_table())
@@ -498,6 +519,15 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
         }
         Ok(Some(out))
     };
+    if is_plate {
+        let has_plate = root.get("plate").is_some_and(|v| v.is_table());
+        return Ok(Scene {
+            ct1_mm: pair("ct1")?,
+            ct2_mm: pair("ct2")?,
+            sprue_side: has_plate.then_some(SprueSide::Max),
+            sprue_surface_x3_mm: has_plate.then_some(0.0),
+        });
+    }
     let sprue_side = match find("sprue_side") {
         None => None,
         Some(v) => Some(

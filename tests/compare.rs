@@ -605,3 +605,34 @@ fn cli_profile_and_synthetic_generator() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--along-flow"));
 }
+
+#[test]
+fn scene_metadata_generic_and_plate() {
+    use foamfit::compare::read_scene;
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(read_scene(dir.path()).unwrap(), Scene::default());
+    // the plate scene of `foamfit prepare plate`: [sampling] ct1/ct2, sprue side x3 = 0 (max)
+    std::fs::write(
+        dir.path().join("scene.toml"),
+        "format = 1\n[plate]\nthickness = 1.98\n[sampling]\nct1 = [140.0, 0.0]\nct2 = [210, 5]\n",
+    )
+    .unwrap();
+    let s = read_scene(dir.path()).unwrap();
+    assert_eq!(s.ct1_mm, Some([140.0, 0.0]));
+    assert_eq!(s.ct2_mm, Some([210.0, 5.0]));
+    assert_eq!(s.sprue_side, Some(SprueSide::Max));
+    assert_eq!(s.sprue_surface_x3_mm, Some(0.0));
+    // constant/foamfitScene.toml takes precedence
+    std::fs::create_dir(dir.path().join("constant")).unwrap();
+    let f = dir.path().join("constant/foamfitScene.toml");
+    std::fs::write(&f, "[ct]\nct1_mm = [1, 2]\nsprue_side = \"min\"\n").unwrap();
+    let s = read_scene(dir.path()).unwrap();
+    assert_eq!(s.ct1_mm, Some([1.0, 2.0]));
+    assert_eq!(s.ct2_mm, None);
+    assert_eq!(s.sprue_side, Some(SprueSide::Min));
+    std::fs::write(&f, "sprue_side = \"top\"\n").unwrap();
+    let e = read_scene(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("foamfitScene.toml") && e.contains("top"), "{e}");
+    std::fs::write(&f, "ct2_mm = [1]\n").unwrap();
+    assert!(read_scene(dir.path()).is_err());
+}

@@ -33,7 +33,7 @@ pub struct CompareArgs {
     #[arg(long, default_value = "latest")]
     pub time: String,
     /// Which x3 face is the sprue-side surface (z = 0): min or max. [default: the case's
-    /// constant/foamfitScene.toml, else min]
+    /// scene (scene.toml of a plate case: max; constant/foamfitScene.toml), else min]
     #[arg(long)]
     pub sprue_side: Option<String>,
     /// x3 of the sprue-side surface in mm. [default: the scene's, else half a cell beyond
@@ -79,7 +79,8 @@ Per case and CT position: the column of cells nearest to the vertical line at (x
 z measured from the sprue-side surface, simulation taken at the cell centres when the CT
 z's are cell-centre z's, else linearly interpolated in z; MSE of A11, of A22 and their
 sum over the CT points. Positions: CT1 = (138, 0) mm, CT2 = (216, 0) mm, or the case's
-constant/foamfitScene.toml (ct1_mm, ct2_mm). The mesh is read in metres (--mesh-unit).
+scene metadata (a plate case's scene.toml [sampling] ct1/ct2, or constant/foamfitScene.toml
+ct1_mm/ct2_mm). The mesh is read in metres (--mesh-unit).
 
 Example (paper Figs. 9 and 11):
   foamfit compare data/ct/ct1-synthetic.csv data/ct/ct2-synthetic.csv \\
@@ -125,9 +126,14 @@ fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
             .map_err(|e| anyhow::anyhow!("--sprue-side: {e}"))?,
         None => case.scene.sprue_side.unwrap_or_default(),
     };
+    // the scene's surface x3 belongs to the scene's side
+    let scene_x3 = case
+        .scene
+        .sprue_surface_x3_mm
+        .filter(|_| case.scene.sprue_side.is_none_or(|s| s == side));
     Ok(Surface {
         side,
-        x3_mm: args.surface_x3.or(case.scene.sprue_surface_x3_mm),
+        x3_mm: args.surface_x3.or(scene_x3),
     })
 }
 

@@ -137,9 +137,15 @@ pub fn run(args: ProfileArgs) -> Result<()> {
         if to < args.from {
             bail!("--to {to} is before --from {}", args.from);
         }
+        let side = side_flag.or(data.scene.sprue_side).unwrap_or_default();
+        // the scene's surface x3 belongs to the scene's side
+        let scene_x3 = data
+            .scene
+            .sprue_surface_x3_mm
+            .filter(|_| data.scene.sprue_side.is_none_or(|s| s == side));
         let surface = Surface {
-            side: side_flag.or(data.scene.sprue_side).unwrap_or_default(),
-            x3_mm: args.surface_x3.or(data.scene.sprue_surface_x3_mm),
+            side,
+            x3_mm: args.surface_x3.or(scene_x3),
         };
         let prof = along_flow(
             &data.centres_mm,
