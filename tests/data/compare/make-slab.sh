@@ -13,6 +13,12 @@
 # postProcess -func writeCellCentres writes C.
 #
 #   tests/data/compare/make-slab.sh        (needs scripts/build-plugin.sh first)
+#
+# Other models (docs/compare.md's slab demo): SLAB_MODEL holds the function object's
+# model lines and SLAB_OUT a directory; the run is then copied there (serial, with
+# polyMesh, A and C at 0.5 and 1) instead of over the golden data, e.g.
+#   SLAB_MODEL='model FT; aspectRatio 15.42183412736; CI 0.0038;' SLAB_OUT=/tmp/ft-bay \
+#       tests/data/compare/make-slab.sh
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 REPO="$(cd "$HERE/../../.." && pwd)"
@@ -35,7 +41,8 @@ FoamFile
 H
 }
 
-{ header dictionary system controlDict; cat <<'D'
+MODEL_LINES="${SLAB_MODEL:-model FT; aspectRatio 15.42183412736; CI 0.01;}"
+{ header dictionary system controlDict; cat <<D
 application     scalarTransportFoam;
 libs            ("libfoamfitFiber.so");
 startFrom       startTime;
@@ -61,9 +68,7 @@ functions
         field           A;
         U               U;
         phi             phi;
-        model           FT;
-        aspectRatio     15.42183412736;
-        CI              0.01;
+        $MODEL_LINES
         projection      on;
     }
 }
@@ -167,6 +172,12 @@ fi
 postProcess -func writeCellCentres -latestTime > log.postProcess 2>&1
 decomposePar -latestTime > log.decomposePar 2>&1
 
+if [[ -n "${SLAB_OUT:-}" ]]; then
+    mkdir -p "$SLAB_OUT"
+    cp -r system constant 0 0.5 1 "$SLAB_OUT/"
+    echo "make-slab: wrote $SLAB_OUT"
+    exit 0
+fi
 out="$HERE/slab"
 rm -rf "$out" "$HERE/slab-decomposed"
 mkdir -p "$out/constant/polyMesh" "$out/1" "$out/system"
