@@ -92,3 +92,30 @@ fn coarse_mesh_passes_checkmesh() {
         .expect("checkMesh reports the cell count");
     assert_eq!(cells, rec.n_cells);
 }
+
+/// Writes a coarse case to `$PLATE_CASE_DIR` (development helper).
+#[test]
+#[ignore]
+fn write_coarse_case_to_env_dir() {
+    let Ok(dir) = std::env::var("PLATE_CASE_DIR") else {
+        return;
+    };
+    let res = match std::env::var("PLATE_RES").as_deref() {
+        Ok("medium") => Resolution::Medium,
+        Ok("paper") => Resolution::Paper,
+        _ => Resolution::Coarse,
+    };
+    let frac: f64 = std::env::var("PLATE_FILL")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1.0);
+    let mut c = case(res, frac, find_plugin());
+    if let Ok(scene) = std::env::var("PLATE_SCENE") {
+        c.scene = Scene::load(Path::new(&scene)).unwrap();
+    }
+    if std::env::var("PLATE_NEWTONIAN").is_ok() {
+        c.anisotropic = false;
+    }
+    let rec = write_plate_case(&c, Path::new(&dir), true).unwrap();
+    eprintln!("{rec:#?}");
+}

@@ -438,16 +438,21 @@ pub fn write_plate_case(
 
     // system/controlDict
     let sets = sample_sets(scene, &mspec);
-    let mut sets_dict = Dict::new();
+    // v1912 reads `sets` as a list: ( name { ... } name { ... } ).
+    let mut sets_text = String::from("(\n");
     for (name, pts) in &sets {
-        sets_dict.push_sub(
-            name.clone(),
-            Dict::new()
-                .entry("type", Value::word("cloud"))
-                .entry("axis", Value::word("xyz"))
-                .entry("points", Value::list(pts.iter().map(|p| Value::list(*p)))),
-        );
+        sets_text.push_str(&format!(
+            "            {name}\n            {{\n                type    cloud;\n                axis    xyz;\n                points\n                (\n"
+        ));
+        for p in pts {
+            sets_text.push_str(&format!(
+                "                    ({:e} {:e} {:e})\n",
+                p[0], p[1], p[2]
+            ));
+        }
+        sets_text.push_str("                );\n            }\n");
     }
+    sets_text.push_str("        )");
     let fiber_fo = {
         let mut d = Dict::new()
             .entry("type", Value::word("fiberOrientation"))
@@ -484,7 +489,7 @@ pub fn write_plate_case(
                     Value::word("U"),
                 ]),
             )
-            .sub("sets", sets_dict),
+            .entry("sets", Value::Raw(sets_text)),
     );
     let control = Dict::new()
         .entry("application", Value::word(SOLVER))
@@ -580,22 +585,25 @@ pub fn write_plate_case(
             "solvers",
             Dict::new()
                 .sub(
-                    "\"alpha.melt.*\"",
+                    "alpha.melt.*",
                     Dict::new()
-                        .entry("nAlphaCorr", 2)
+                        .entry("nAlphaCorr", 1)
                         .entry("nAlphaSubCycles", 1)
                         .entry("cAlpha", 1)
-                        .entry("MULESCorr", Value::word("yes"))
+                        .entry("MULESCorr", Value::word("no"))
                         .entry("nLimiterIter", 3)
                         .entry("solver", Value::word("smoothSolver"))
                         .entry("smoother", Value::word("symGaussSeidel"))
-                        .entry("tolerance", 1e-8)
+                        .entry("tolerance", 1e-12)
                         .entry("relTol", 0),
                 )
-                .sub("\"pcorr.*\"", solver("PCG", "DIC", 1e-8))
-                .sub("p_rgh", solver("PCG", "DIC", 1e-8).entry("relTol", 0.01))
-                .sub("p_rghFinal", solver("PCG", "DIC", 1e-8))
-                .sub("\"(U|UFinal)\"", solver("PBiCGStab", "DILU", 1e-9))
+                .sub("pcorr.*", solver("PCG", "DIC", 1e-12))
+                .sub("p_rgh", solver("PCG", "DIC", 1e-12))
+                .sub("p_rghFinal", solver("PCG", "DIC", 1e-12))
+                .sub(
+                    "(U|UFinal)",
+                    solver("smoothSolver", "symGaussSeidel", 1e-12),
+                )
                 .sub("A", solver("PBiCGStab", "DILU", 1e-12)),
         )
         .sub(
@@ -603,7 +611,7 @@ pub fn write_plate_case(
             Dict::new()
                 .entry("momentumPredictor", Value::word("yes"))
                 .entry("nOuterCorrectors", 1)
-                .entry("nCorrectors", 3)
+                .entry("nCorrectors", 2)
                 .entry("nNonOrthogonalCorrectors", 0),
         );
     write(

@@ -490,4 +490,23 @@ mod tests {
             assert_eq!(m.cell_heights().len(), m.n_cells());
         }
     }
+
+    #[test]
+    fn cell_counts_per_preset() {
+        let scene = Scene::default();
+        let counts: Vec<usize> = [Resolution::Coarse, Resolution::Medium, Resolution::Paper]
+            .iter()
+            .map(|r| {
+                let m = PlateMesh::build(&scene, &r.spec());
+                eprintln!(
+                    "{}: {} cells {:?}",
+                    r.name(),
+                    m.n_cells(),
+                    m.cells_per_part()
+                );
+                m.n_cells()
+            })
+            .collect();
+        assert!(counts[0] < counts[1] && counts[1] < counts[2]);
+    }
 }

@@ -1,0 +1,132 @@
+//! `foamfit prepare plate`: the injection-moulded plate of the paper (Sect. 3.3.2).
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use foamfit::openfoam::plate::{
+    find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene,
+    PLUGIN_DIR_ENV,
+};
+use foamfit::params::Params;
+use std::path::PathBuf;
+
+/// Cell count of the paper's mesh (Sect. 3.3.2).
+const PAPER_CELLS: usize = 313_088;
+
+#[derive(Args, Debug)]
+#[command(after_long_help = PLATE_HELP)]
+pub struct PlateArgs {
+    /// Inlet volume flow in cm^3/s (paper Table 1: 50 or 75).
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Orientation model from a params.toml (fiber, model; closure ibof5).
+    #[arg(long, conflicts_with = "preset")]
+    pub params: Option<PathBuf>,
+    /// One of the four models the paper compares (Sect. 4.3). [default: ft-bay]
+    #[arg(long)]
+    pub preset: Option<ModelPreset>,
+    /// Mesh resolution.
+    #[arg(long, default_value = "coarse")]
+    pub resolution: Resolution,
+    /// Scene file (dimensions, CT positions). [default: of-cases/scenes/plate.toml]
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Material file. [default: data/materials/phenolic-gf20.toml]
+    #[arg(long)]
+    pub material: Option<PathBuf>,
+    /// Newtonian matrix only (no anisotropicViscosity fvOption).
+    #[arg(long)]
+    pub newtonian: bool,
+    /// Stop after this fraction of the filling time (short test runs).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub fill_fraction: f64,
+    /// Case directory to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing case directory (only an OpenFOAM case).
+    #[arg(long)]
+    pub force: bool,
+}
+
+const PLATE_HELP: &str = "\
+Writes an interFoam (VOF) case: blockMeshDict (O-grids for sprue, nozzle and screw
+chamber joined to the plate blocks), 0/alpha.melt (melt in nozzle and chamber at t = 0),
+0/U (flowRateInletVelocity), 0/p_rgh, 0/A (quasi-isotropic), the fiberOrientation
+function object, the anisotropicViscosity fvOption (phase alpha.melt), and a sets
+function object sampling A at CT1, CT2 and along the flow path (surface row, midplane).
+Isothermal, constant matrix viscosity (docs/plate.md).
+
+Example:
+  foamfit prepare plate --speed 50 --preset ard-rsc-fitted --resolution coarse --out plate50
+  foamfit run plate50 --np 2";
+
+pub fn run(args: PlateArgs) -> Result<()> {
+    let scene = match &args.scene {
+        Some(p) => Scene::load(p)?,
+        None => Scene::default(),
+    };
+    let material = match &args.material {
+        Some(p) => Material::load(p)?,
+        None => Material::default_material(),
+    };
+    let (params, source) = match (&args.params, args.preset) {
+        (Some(p), _) => (Params::load(p)?, format!("file {}", p.display())),
+        (None, Some(preset)) => (
+            preset.params(&material),
+            format!("preset {}", preset_name(preset)),
+        ),
+        (None, None) => (
+            ModelPreset::FtBay.params(&material),
+            "preset ft-bay".to_string(),
+        ),
+    };
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!(
+            "--speed: must be a positive volume flow in cm^3/s, got {}",
+            args.speed
+        );
+    }
+    let plugin = find_plugin();
+    if plugin.is_none() {
+        eprintln!(
+            "warning: plugin library not found (scripts/build-plugin.sh, or {PLUGIN_DIR_ENV}); \
+             the case loads libfoamfitFiber.so from LD_LIBRARY_PATH"
+        );
+    }
+    let case = PlateCase {
+        scene,
+        resolution: args.resolution,
+        material,
+        params,
+        params_source: source,
+        speed_cm3_s: args.speed,
+        fill_fraction: args.fill_fraction,
+        plugin,
+        anisotropic: !args.newtonian,
+    };
+    let rec = write_plate_case(&case, &args.out, args.force)
+        .with_context(|| format!("cannot write the plate case {}", args.out.display()))?;
+    let parts: Vec<String> = rec
+        .cells_per_part
+        .iter()
+        .map(|(p, n)| format!("{p} {n}"))
+        .collect();
+    println!(
+        "wrote {} ({} cells: {}; the paper's mesh has {PAPER_CELLS}); fill time {:.3} s at {} cm^3/s, end time {:.3} s",
+        args.out.display(),
+        rec.n_cells,
+        parts.join(", "),
+        rec.fill_time,
+        rec.speed_cm3_s,
+        rec.end_time
+    );
+    Ok(())
+}
+
+fn preset_name(p: ModelPreset) -> &'static str {
+    match p {
+        ModelPreset::FtBay => "ft-bay",
+        ModelPreset::FtFitted => "ft-fitted",
+        ModelPreset::ArdRscPt => "ard-rsc-pt",
+        ModelPreset::ArdRscFitted => "ard-rsc-fitted",
+    }
+}
