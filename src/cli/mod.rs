@@ -3,8 +3,11 @@
 use clap::{Parser, Subcommand};
 
 mod compare;
+mod crosscheck;
 mod fit;
+mod prepare;
 mod profile;
+mod run;
 mod solve;
 
 /// Fiber orientation models for short-fiber composites: solve, fit to microscale data,
@@ -37,6 +40,12 @@ enum Command {
     Compare(compare::CompareArgs),
     /// A11, A22 along the flow path under the surface or in the midplane.
     Profile(profile::ProfileArgs),
+    /// Write an OpenFOAM case (the simple-shear cuboid) from a params.toml.
+    Prepare(prepare::PrepareArgs),
+    /// Run an OpenFOAM case: blockMesh, decomposePar, the solver, reconstructPar.
+    Run(run::RunArgs),
+    /// Compare an OpenFOAM run's orientation with foamfit's integration of the same model.
+    Crosscheck(crosscheck::CrosscheckArgs),
 }
 
 pub fn run() -> anyhow::Result<()> {
@@ -64,5 +73,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Fit(args) => fit::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Profile(args) => profile::run(args),
+        Command::Prepare(args) => prepare::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Crosscheck(args) => crosscheck::run(args),
     }
 }

@@ -7,10 +7,13 @@
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
 //!   entry.
 
+pub mod case;
+pub mod crosscheck;
 pub mod dict;
 pub mod error;
 pub mod field;
 pub mod parse;
+pub mod run;
 pub mod plate;
 
 pub use error::{FoamError, Loc};

@@ -1,0 +1,302 @@
+//! `foamfit crosscheck`: compare an OpenFOAM run's orientation with foamfit's integration
+//! of the same model.
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use foamfit::openfoam::crosscheck::{crosscheck, Crosscheck, ParamsCheck, REFERENCE_RTOL};
+use foamfit::openfoam::parse::EntryValue;
+use foamfit::openfoam::read_dict;
+use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+#[command(after_long_help = CROSSCHECK_HELP)]
+pub struct CrosscheckArgs {
+    /// Case directory, after `foamfit run`.
+    pub dir: PathBuf,
+    /// Largest allowed max |dA| (any component, any write time) between OpenFOAM's centre
+    /// cell and foamfit's explicit Euler at the same dt.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub tol: f64,
+    /// Plot (.png or .svg) of A11, A12, A22, A33 like the paper's Fig. 8.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Microscale data to overlay on the plot (mean and min/max band of the files).
+    #[arg(long, num_args = 1..)]
+    pub micro: Vec<PathBuf>,
+    /// CSV of t, OpenFOAM centre cell, foamfit Euler and the dopri5 reference.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// The fiberOrientation function object to check. [default: the first]
+    #[arg(long)]
+    pub object: Option<String>,
+}
+
+const CROSSCHECK_HELP: &str = "\
+Reads the model and its parameters from the case's own system/controlDict (the
+fiberOrientation function object), deltaT, the velocity gradient by a least-squares fit of
+0/U against the cell centres 0/C, and A at every time directory (ASCII or binary,
+compressed or not, reconstructed from processor* if needed). Compares the cell nearest the
+centre with foamfit's explicit Euler at the same dt (projection as the function object
+does it), reports the spread over all cells and the distance of both to a Dormand-Prince
+reference. Exits non-zero when max |dA| exceeds --tol.";
+
+fn fmt_row(label: &str, v: impl Iterator<Item = f64>) -> String {
+    let mut s = format!("  {label:<28}");
+    for x in v {
+        s.push_str(&format!(" {x:>10.3e}"));
+    }
+    s
+}
+
+fn viscosity_label(case: &Path) -> &'static str {
+    for p in ["constant/fvOptions", "system/fvOptions"] {
+        if let Ok(parsed) = read_dict(&case.join(p)) {
+            let aniso = parsed.body.entries.iter().any(|e| match &e.value {
+                EntryValue::Dict(d) => d.get_word("type") == Some("anisotropicViscosity"),
+                _ => false,
+            });
+            if aniso {
+                return "aniso";
+            }
+        }
+    }
+    "newtonian"
+}
+
+pub fn run(args: CrosscheckArgs) -> Result<()> {
+    if !(args.tol.is_finite() && args.tol >= 0.0) {
+        bail!("--tol must be a finite number >= 0, got {}", args.tol);
+    }
+    let c = crosscheck(&args.dir, args.object.as_deref())
+        .with_context(|| format!("crosscheck {}", args.dir.display()))?;
+    let visc = viscosity_label(&args.dir);
+    report(&c, visc);
+    if let Some(csv) = &args.csv {
+        write_csv(csv, &c).with_context(|| format!("--csv {}", csv.display()))?;
+        eprintln!("  wrote {}", csv.display());
+    }
+    if let Some(plot) = &args.plot {
+        plot_fig8(plot, &c, visc, &args.micro)?;
+        eprintln!("  wrote {}", plot.display());
+    }
+    let m = c.max_abs_diff();
+    if m.is_nan() || m > args.tol {
+        bail!(
+            "max |dA| = {m:.3e} between OpenFOAM and foamfit exceeds --tol {:e}",
+            args.tol
+        );
+    }
+    eprintln!("  max |dA| = {m:.3e} <= tol {:e}: OK", args.tol);
+    Ok(())
+}
+
+fn report(c: &Crosscheck, visc: &str) {
+    let s = &c.spec;
+    let params = match s.kind {
+        k if k.uses_b() => format!("kappa {}, b {:?}", s.kappa, s.b),
+        k if k.uses_kappa() => format!("C_I {}, kappa {}", s.ci, s.kappa),
+        k if k.uses_ci() => format!("C_I {}", s.ci),
+        _ => "no parameters".into(),
+    };
+    let last_step = c.steps.last().copied().unwrap_or(0);
+    eprintln!("foamfit crosscheck: {}", c.case.display());
+    eprintln!(
+        "  function object {} (field {}): model {}, aspect ratio {}, {params}, projection {}",
+        c.object.name,
+        c.object.field,
+        s.kind,
+        s.aspect_ratio,
+        if c.object.projection { "on" } else { "off" }
+    );
+    eprintln!(
+        "  viscosity {visc}; deltaT {} s, {} steps to t = {}, {} write times{}, {} cells",
+        c.dt,
+        last_step,
+        c.times.last().copied().unwrap_or(0.0),
+        c.times.len() - 1,
+        if c.decomposed {
+            " (read from processor*)"
+        } else {
+            ""
+        },
+        c.n_cells
+    );
+    let rows = c.flow.rows();
+    eprintln!(
+        "  velocity gradient from 0/U: L = [{}], shear rate {:.6} 1/s; fit residual {:.1e} m/s{}",
+        rows.iter()
+            .map(|r| r
+                .iter()
+                .map(|&x| if x.abs() < 5e-7 {
+                    "0".into()
+                } else {
+                    format!("{x:.6}")
+                })
+                .collect::<Vec<_>>()
+                .join(", "))
+            .collect::<Vec<_>>()
+            .join("; "),
+        c.flow.shear_rate(),
+        c.flow_residual,
+        match c.flow_change {
+            Some(d) => format!("; max |L(end) - L(0)| = {d:.1e} 1/s"),
+            None => String::new(),
+        }
+    );
+    eprintln!(
+        "  centre cell {} at ({:.6}, {:.6}, {:.6}); A0 = [{}]",
+        c.centre_cell,
+        c.centre[0],
+        c.centre[1],
+        c.centre[2],
+        c.a0.0
+            .iter()
+            .map(|x| format!("{x}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    match &c.params {
+        ParamsCheck::Matches => {
+            eprintln!("  parameters: controlDict matches constant/foamfitParams.toml")
+        }
+        ParamsCheck::Missing => {
+            eprintln!("  parameters: no constant/foamfitParams.toml, controlDict values used")
+        }
+        ParamsCheck::Unreadable(e) => eprintln!(
+            "  warning: constant/foamfitParams.toml unreadable ({e}); controlDict values used"
+        ),
+        ParamsCheck::Differs(d) => eprintln!(
+            "  warning: controlDict differs from constant/foamfitParams.toml: {}; controlDict values used",
+            d.join(", ")
+        ),
+    }
+    let diff = c.diff();
+    let (of_ref, eu_ref) = c.reference_diff();
+    let mut head = format!("  {:<28}", "max over time");
+    for n in COMPONENT_NAMES {
+        head.push_str(&format!(" {n:>10}"));
+    }
+    eprintln!("{head}");
+    eprintln!(
+        "{}",
+        fmt_row("|OpenFOAM - foamfit Euler|", diff.iter().map(|d| d.0))
+    );
+    eprintln!("{}", fmt_row("  at t [s]", diff.iter().map(|d| d.1)));
+    eprintln!("{}", fmt_row("spread over cells", c.spread.iter().copied()));
+    eprintln!(
+        "{}",
+        fmt_row(
+            &format!("|OpenFOAM - dopri5 {REFERENCE_RTOL:.0e}|"),
+            of_ref.iter().map(|d| d.0)
+        )
+    );
+    eprintln!(
+        "{}",
+        fmt_row("|foamfit Euler - dopri5|", eu_ref.iter().map(|d| d.0))
+    );
+    eprintln!(
+        "  foamfit Euler: {}; dopri5: {}",
+        c.rust.report, c.reference.report
+    );
+}
+
+fn write_csv(path: &Path, c: &Crosscheck) -> Result<()> {
+    foamfit::fsutil::write_atomic_with(path, |f| {
+        let mut w = std::io::BufWriter::new(f);
+        let mut head = vec!["t".to_string()];
+        for pre in ["openfoam", "euler", "dopri5", "cellmin", "cellmax"] {
+            for n in COMPONENT_NAMES {
+                head.push(format!("{pre}_{n}"));
+            }
+        }
+        writeln!(w, "{}", head.join(","))?;
+        for i in 0..c.times.len() {
+            write!(w, "{}", c.times[i])?;
+            for a in [
+                &c.openfoam[i],
+                &c.rust.states[i],
+                &c.reference.states[i],
+                &c.cell_min[i],
+                &c.cell_max[i],
+            ] {
+                for x in a.0 {
+                    write!(w, ",{x}")?;
+                }
+            }
+            writeln!(w)?;
+        }
+        w.flush()
+    })?;
+    Ok(())
+}
+
+fn plot_fig8(path: &Path, c: &Crosscheck, visc: &str, micro: &[PathBuf]) -> Result<()> {
+    use foamfit::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
+    let ensemble = if micro.is_empty() {
+        None
+    } else {
+        Some(foamfit::micro::read_ensemble(micro).context("--micro")?)
+    };
+    let comp = |v: &[SymTensor], k: usize| v.iter().map(|a| a.0[k]).collect::<Vec<_>>();
+    let model = c.spec.kind.name().to_ascii_uppercase();
+    let panels: Vec<Panel> = [0usize, 1, 3, 5]
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let name = COMPONENT_NAMES[k];
+            let mut p = Panel::new(name, "t [s]", name);
+            if let Some(e) = &ensemble {
+                p.bands.push(Band::new(
+                    "SPH min/max",
+                    e.times.clone(),
+                    comp(&e.min, k),
+                    comp(&e.max, k),
+                ));
+                p.series
+                    .push(Series::new("SPH mean", e.times.clone(), comp(&e.mean, k)));
+            }
+            p.bands.push(
+                Band::new(
+                    "OpenFOAM min/max over cells",
+                    c.times.clone(),
+                    comp(&c.cell_min, k),
+                    comp(&c.cell_max, k),
+                )
+                .with_color(Color::Green),
+            );
+            p.series.push(
+                Series::new(
+                    format!("{model} foamfit (Euler, dt {})", c.dt),
+                    c.rust.times.clone(),
+                    comp(&c.rust.states, k),
+                )
+                .with_color(Color::Purple)
+                .with_style(LineStyle::DashDot),
+            );
+            p.series.push(
+                Series::new(
+                    format!("{model} OpenFOAM '{visc}' (centre cell)"),
+                    c.times.clone(),
+                    comp(&c.openfoam, k),
+                )
+                .with_color(Color::Green)
+                .with_style(LineStyle::Dashed),
+            );
+            p.legend = i == 0;
+            p
+        })
+        .collect();
+    plot_panels(
+        path,
+        &format!(
+            "{model} in simple shear: OpenFOAM vs foamfit (max |dA| = {:.1e})",
+            c.max_abs_diff()
+        ),
+        &panels,
+        2,
+    )
+    .with_context(|| format!("--plot {}", path.display()))?;
+    Ok(())
+}

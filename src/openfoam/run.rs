@@ -1,0 +1,505 @@
+//! Running an OpenFOAM case: `blockMesh`, `postProcess -func writeCellCentres`,
+//! `decomposePar` (more than one rank), the solver (`mpirun -np N ... -parallel` in
+//! parallel), `reconstructPar`; each tool's output in `DIR/log.<tool>`.
+//!
+//! The environment every tool needs is set here (Debian's v1912 only needs
+//! `WM_PROJECT_DIR`, default `/usr/share/openfoam`; Open MPI needs
+//! `OMPI_ALLOW_RUN_AS_ROOT*` as root). No bashrc is sourced.
+//!
+//! A function object whose library does not load, or whose type is unknown, only makes
+//! OpenFOAM print a warning and carry on without it. [`run_case`] therefore fails on the
+//! warnings `Could not load`, `Could not open library` and `Unknown function type` in the
+//! solver log, on a `fiberOrientation` function object (from `controlDict`) that did not
+//! execute at every step, and on a time directory without its orientation field.
+
+use std::fs;
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use super::crosscheck::{read_fiber_objects, FiberObject};
+use super::error::FoamError;
+use super::field::{processor_dirs, read_dict, time_dirs};
+
+/// Default `WM_PROJECT_DIR` (Debian's package).
+pub const DEFAULT_WM_PROJECT_DIR: &str = "/usr/share/openfoam";
+
+/// Solver-log lines that mean a library or function object was silently dropped.
+pub const LOAD_FAILURES: [&str; 3] = [
+    "Could not load",
+    "Could not open library",
+    "Unknown function type",
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{}: not an OpenFOAM case (no system/controlDict)", .0.display())]
+    NotACase(PathBuf),
+    #[error("OpenFOAM not found: {0} (install it with scripts/install-openfoam.sh)")]
+    OpenFoamMissing(String),
+    #[error("{tool} failed ({status}); see {}:\n{excerpt}", .log.display())]
+    ToolFailed {
+        tool: String,
+        status: String,
+        log: PathBuf,
+        excerpt: String,
+    },
+    #[error("{}: the plugin or a function object did not load ({line}); OpenFOAM ran without it. Check the libs entries in system/controlDict and rebuild with scripts/build-plugin.sh", .log.display())]
+    PluginNotLoaded { log: PathBuf, line: String },
+    #[error("{}: function object '{name}' executed {found} times for {expected} time steps", .log.display())]
+    FunctionObjectNotRun {
+        log: PathBuf,
+        name: String,
+        expected: usize,
+        found: usize,
+    },
+    #[error("{}: the orientation field '{field}' was not written at t = {time}", .case.display())]
+    FieldNotWritten {
+        case: PathBuf,
+        field: String,
+        time: String,
+    },
+    #[error("{}: {msg}", .path.display())]
+    Invalid { path: PathBuf, msg: String },
+    #[error("{}: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Foam(#[from] FoamError),
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |source| RunError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Settings of [`run_case`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunOptions {
+    /// MPI ranks; 1 runs serially (no decomposition).
+    pub np: usize,
+    /// Remove earlier results (time directories after 0, `processor*`, `log.*`,
+    /// `postProcessing`) before running.
+    pub clean: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions { np: 1, clean: true }
+    }
+}
+
+/// What [`run_case`] reports while it runs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Progress {
+    /// A tool starts.
+    Tool(String),
+    /// The solver starts a time step (the `Time = t` line); `end` is controlDict's endTime.
+    Time { t: f64, end: f64 },
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    pub solver: String,
+    pub np: usize,
+    /// Time steps the solver took.
+    pub steps: usize,
+    /// Wall time of the solver (including MPI start-up).
+    pub solver_wall: Duration,
+    /// Solver CPU time per step from its `ExecutionTime` lines, without the first step
+    /// (start-up), when there are at least two steps.
+    pub cpu_per_step: Option<f64>,
+    /// `ExecutionTime` at the end.
+    pub execution_time: Option<f64>,
+    /// The fiberOrientation function objects and how often each executed.
+    pub function_objects: Vec<(FiberObject, usize)>,
+    /// Time directories after 0 (as named).
+    pub write_times: Vec<String>,
+    /// Earlier results removed before the run.
+    pub removed: usize,
+    pub logs: Vec<PathBuf>,
+}
+
+/// The value of `WM_PROJECT_DIR` used for the tools.
+pub fn wm_project_dir() -> PathBuf {
+    std::env::var_os("WM_PROJECT_DIR")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_WM_PROJECT_DIR))
+}
+
+/// A command for an OpenFOAM tool with the environment it needs.
+pub fn openfoam_command(tool: &str) -> Command {
+    let mut c = Command::new(tool);
+    c.env("WM_PROJECT_DIR", wm_project_dir())
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    c
+}
+
+/// Checks that OpenFOAM is usable: `$WM_PROJECT_DIR/etc/controlDict` exists.
+pub fn check_openfoam() -> Result<(), RunError> {
+    let etc = wm_project_dir().join("etc").join("controlDict");
+    if !etc.is_file() {
+        return Err(RunError::OpenFoamMissing(format!(
+            "{} does not exist (set WM_PROJECT_DIR)",
+            etc.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The last lines of a log, or from its first `FOAM FATAL` line on (at most 25 lines).
+pub fn log_excerpt(log: &Path) -> String {
+    let text = fs::read_to_string(log).unwrap_or_default();
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.contains("FOAM FATAL"))
+        .unwrap_or(lines.len().saturating_sub(15));
+    lines[start..]
+        .iter()
+        .take(25)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| format!("    {l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Runs `cmd` in `case` with stdout and stderr into `log`; each stdout line also goes to
+/// `on_line`.
+fn run_logged(
+    mut cmd: Command,
+    tool: &str,
+    case: &Path,
+    log: &Path,
+    mut on_line: impl FnMut(&str),
+) -> Result<(), RunError> {
+    let file = fs::File::create(log).map_err(io_err(log))?;
+    let err_file = file.try_clone().map_err(io_err(log))?;
+    cmd.current_dir(case)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::from(err_file));
+    let mut child = cmd.spawn().map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            RunError::OpenFoamMissing(format!("'{tool}' is not on PATH"))
+        } else {
+            RunError::Io {
+                path: PathBuf::from(tool),
+                source: e,
+            }
+        }
+    })?;
+    let mut out = std::io::BufWriter::new(file);
+    if let Some(stdout) = child.stdout.take() {
+        let mut reader = BufReader::new(stdout);
+        let mut buf = Vec::new();
+        loop {
+            buf.clear();
+            match reader.read_until(b'\n', &mut buf) {
+                Ok(0) => break,
+                Ok(_) => {
+                    out.write_all(&buf).map_err(io_err(log))?;
+                    let line = String::from_utf8_lossy(&buf);
+                    on_line(line.trim_end());
+                }
+                Err(e) => return Err(io_err(log)(e)),
+            }
+        }
+    }
+    out.flush().map_err(io_err(log))?;
+    drop(out);
+    let status = child.wait().map_err(io_err(log))?;
+    if !status.success() {
+        return Err(RunError::ToolFailed {
+            tool: tool.to_string(),
+            status: status.to_string(),
+            log: log.to_path_buf(),
+            excerpt: log_excerpt(log),
+        });
+    }
+    Ok(())
+}
+
+/// Removes results of an earlier run; returns how many entries were removed.
+fn clean(case: &Path) -> Result<usize, RunError> {
+    let mut n = 0;
+    for (t, dir) in time_dirs(case)? {
+        if t > 0.0 {
+            fs::remove_dir_all(&dir).map_err(io_err(&dir))?;
+            n += 1;
+        }
+    }
+    for dir in processor_dirs(case)? {
+        fs::remove_dir_all(&dir).map_err(io_err(&dir))?;
+        n += 1;
+    }
+    let pp = case.join("postProcessing");
+    if pp.is_dir() {
+        fs::remove_dir_all(&pp).map_err(io_err(&pp))?;
+        n += 1;
+    }
+    for entry in fs::read_dir(case).map_err(io_err(case))? {
+        let entry = entry.map_err(io_err(case))?;
+        let name = entry.file_name();
+        if name.to_string_lossy().starts_with("log.") && entry.path().is_file() {
+            fs::remove_file(entry.path()).map_err(io_err(&entry.path()))?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}
+
+/// A number entry of `controlDict`.
+fn control_number(case: &Path, key: &str) -> Result<f64, RunError> {
+    let path = case.join("system").join("controlDict");
+    read_dict(&path)?
+        .body
+        .get_f64(key)
+        .ok_or_else(|| RunError::Invalid {
+            path,
+            msg: format!("no numeric '{key}' entry"),
+        })
+}
+
+/// `numberOfSubdomains` of `system/decomposeParDict`, if readable.
+fn subdomains(case: &Path) -> Option<usize> {
+    let p = read_dict(&case.join("system").join("decomposeParDict")).ok()?;
+    let n = p.body.get_f64("numberOfSubdomains")?;
+    (n >= 1.0 && n.fract() == 0.0).then_some(n as usize)
+}
+
+/// Runs the case in `case` (see the module documentation); `progress` is told about
+/// each tool and each solver time step.
+pub fn run_case(
+    case: &Path,
+    opts: &RunOptions,
+    mut progress: impl FnMut(Progress),
+) -> Result<RunSummary, RunError> {
+    let control = case.join("system").join("controlDict");
+    if !control.is_file() {
+        return Err(RunError::NotACase(case.to_path_buf()));
+    }
+    if opts.np == 0 {
+        return Err(RunError::Invalid {
+            path: case.to_path_buf(),
+            msg: "--np must be at least 1".into(),
+        });
+    }
+    check_openfoam()?;
+    let parsed = read_dict(&control)?;
+    let solver = parsed
+        .body
+        .get_word("application")
+        .ok_or_else(|| RunError::Invalid {
+            path: control.clone(),
+            msg: "no 'application' entry (the solver)".into(),
+        })?
+        .to_string();
+    let end_time = control_number(case, "endTime")?;
+    let fiber_objects = read_fiber_objects(case)?;
+    let removed = if opts.clean { clean(case)? } else { 0 };
+    let mut logs = Vec::new();
+
+    let mut simple = |tool: &str, args: &[&str], log_name: &str| -> Result<(), RunError> {
+        progress(Progress::Tool(tool.to_string()));
+        let log = case.join(format!("log.{log_name}"));
+        let mut cmd = openfoam_command(tool);
+        cmd.args(args);
+        run_logged(cmd, tool, case, &log, |_| {})?;
+        logs.push(log);
+        Ok(())
+    };
+    simple("blockMesh", &[], "blockMesh")?;
+    simple(
+        "postProcess",
+        &["-func", "writeCellCentres", "-time", "0"],
+        "writeCellCentres",
+    )?;
+    if opts.np > 1 {
+        if subdomains(case) != Some(opts.np) {
+            let p = case.join("system").join("decomposeParDict");
+            super::case::decompose_par_dict(opts.np).write(&p)?;
+        }
+        simple("decomposePar", &["-force"], "decomposePar")?;
+    }
+
+    // The solver, with progress from its "Time = " lines.
+    progress(Progress::Tool(solver.clone()));
+    let log = case.join(format!("log.{solver}"));
+    let cmd = if opts.np > 1 {
+        let mut c = openfoam_command("mpirun");
+        c.arg("-np").arg(opts.np.to_string());
+        let cores = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        if opts.np > cores {
+            c.arg("--oversubscribe");
+        }
+        c.arg(&solver).arg("-parallel");
+        c
+    } else {
+        openfoam_command(&solver)
+    };
+    let mut steps = 0usize;
+    let mut exec_times = Vec::new();
+    let mut executions = vec![0usize; fiber_objects.len()];
+    let prefixes: Vec<String> = fiber_objects
+        .iter()
+        .map(|fo| format!("fiberOrientation {} execute:", fo.name))
+        .collect();
+    let start = Instant::now();
+    let tool_name = if opts.np > 1 {
+        format!("mpirun -np {} {solver} -parallel", opts.np)
+    } else {
+        solver.clone()
+    };
+    run_logged(cmd, &tool_name, case, &log, |line| {
+        if let Some(t) = line
+            .strip_prefix("Time = ")
+            .and_then(|s| s.trim().parse::<f64>().ok())
+        {
+            steps += 1;
+            progress(Progress::Time { t, end: end_time });
+        } else if let Some(rest) = line.strip_prefix("ExecutionTime = ") {
+            if let Some(x) = rest
+                .split_whitespace()
+                .next()
+                .and_then(|s| s.parse::<f64>().ok())
+            {
+                exec_times.push(x);
+            }
+        } else {
+            for (k, p) in prefixes.iter().enumerate() {
+                if line.starts_with(p.as_str()) {
+                    executions[k] += 1;
+                }
+            }
+        }
+    })?;
+    let solver_wall = start.elapsed();
+    logs.push(log.clone());
+    check_log(&log)?;
+
+    if opts.np > 1 {
+        progress(Progress::Tool("reconstructPar".into()));
+        let rlog = case.join("log.reconstructPar");
+        run_logged(
+            openfoam_command("reconstructPar"),
+            "reconstructPar",
+            case,
+            &rlog,
+            |_| {},
+        )?;
+        logs.push(rlog);
+    }
+
+    for (fo, &n) in fiber_objects.iter().zip(&executions) {
+        if n != steps || steps == 0 {
+            return Err(RunError::FunctionObjectNotRun {
+                log: log.clone(),
+                name: fo.name.clone(),
+                expected: steps,
+                found: n,
+            });
+        }
+    }
+    let mut write_times = Vec::new();
+    for (t, dir) in time_dirs(case)? {
+        if t <= 0.0 {
+            continue;
+        }
+        let name = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        for fo in &fiber_objects {
+            let f = dir.join(&fo.field);
+            let gz = dir.join(format!("{}.gz", fo.field));
+            if !(f.is_file() || gz.is_file()) {
+                return Err(RunError::FieldNotWritten {
+                    case: case.to_path_buf(),
+                    field: fo.field.clone(),
+                    time: name.clone(),
+                });
+            }
+        }
+        write_times.push(name);
+    }
+    if write_times.is_empty() && !fiber_objects.is_empty() {
+        return Err(RunError::FieldNotWritten {
+            case: case.to_path_buf(),
+            field: fiber_objects[0].field.clone(),
+            time: "any time (no time directory after 0)".into(),
+        });
+    }
+    let cpu_per_step = (exec_times.len() >= 2).then(|| {
+        (exec_times[exec_times.len() - 1] - exec_times[0]) / (exec_times.len() - 1) as f64
+    });
+    Ok(RunSummary {
+        solver,
+        np: opts.np,
+        steps,
+        solver_wall,
+        cpu_per_step,
+        execution_time: exec_times.last().copied(),
+        function_objects: fiber_objects.into_iter().zip(executions).collect(),
+        write_times,
+        removed,
+        logs,
+    })
+}
+
+/// Fails on the warnings of a library or function object that did not load.
+pub fn check_log(log: &Path) -> Result<(), RunError> {
+    let text = fs::read_to_string(log).map_err(io_err(log))?;
+    let lines: Vec<&str> = text.lines().collect();
+    for (i, l) in lines.iter().enumerate() {
+        if LOAD_FAILURES.iter().any(|p| l.contains(p)) {
+            // The warning and the line after it (the reason, e.g. dlopen's message).
+            let mut line = l.trim().to_string();
+            if let Some(next) = lines.get(i + 1).map(|s| s.trim()).filter(|s| !s.is_empty()) {
+                line.push_str(": ");
+                line.push_str(next);
+            }
+            return Err(RunError::PluginNotLoaded {
+                log: log.to_path_buf(),
+                line,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn load_failures_are_found() {
+        let dir = tempfile::tempdir().unwrap();
+        let log = dir.path().join("log.pimpleFoam");
+        fs::write(&log, "Create time\n\n--> FOAM Warning : \n    From function x\n    Could not load \"/x/lib.so\"\n/x/lib.so: cannot open shared object file\n").unwrap();
+        let e = check_log(&log).unwrap_err().to_string();
+        assert!(e.contains("cannot open shared object"), "{e}");
+        fs::write(&log, "Time = 0.1\nExecutionTime = 0.1 s\n").unwrap();
+        assert!(check_log(&log).is_ok());
+    }
+
+    #[test]
+    fn excerpt_starts_at_fatal() {
+        let dir = tempfile::tempdir().unwrap();
+        let log = dir.path().join("log");
+        fs::write(&log, "a\nb\n--> FOAM FATAL ERROR:\nbad thing\n").unwrap();
+        let e = log_excerpt(&log);
+        assert!(e.starts_with("    --> FOAM FATAL ERROR:") && e.contains("bad thing"));
+    }
+}
