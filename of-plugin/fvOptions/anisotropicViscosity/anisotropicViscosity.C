@@ -153,12 +153,14 @@ Foam::fv::anisotropicViscosity::orientationField() const
             << " (not registered by a fiberOrientation function object;"
             << " without one it stays constant)" << endl;
 
+        // From the start time: the first use is inside the first time step,
+        // when time() has already advanced to startTime + deltaT
         volSymmTensorField* APtr = new volSymmTensorField
         (
             IOobject
             (
                 AName_,
-                mesh_.time().timeName(),
+                mesh_.time().timeName(mesh_.time().startTime().value()),
                 mesh_,
                 IOobject::MUST_READ,
                 IOobject::NO_WRITE,

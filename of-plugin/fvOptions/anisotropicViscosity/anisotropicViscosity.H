@@ -59,8 +59,8 @@ Description
     extension along aligned fibers gives no stress).
 
     If the orientation field is not registered when first needed, it is read
-    from the time directory (MUST_READ, NO_WRITE) and registered; without the
-    fiberOrientation function object it then stays constant.
+    from the start time's directory (MUST_READ, NO_WRITE) and registered;
+    without the fiberOrientation function object it then stays constant.
 
     The divergence uses the scheme div(<tauName>) (default div(tauFiber)),
     which must be given in fvSchemes.
