@@ -3,7 +3,9 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::openfoam::crosscheck::{crosscheck, Crosscheck, ParamsCheck, REFERENCE_RTOL};
+use foamfit::openfoam::crosscheck::{
+    compare_cases, crosscheck, Crosscheck, ParamsCheck, REFERENCE_RTOL,
+};
 use foamfit::openfoam::parse::EntryValue;
 use foamfit::openfoam::read_dict;
 use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
@@ -31,6 +33,13 @@ pub struct CrosscheckArgs {
     /// The fiberOrientation function object to check. [default: the first]
     #[arg(long)]
     pub object: Option<String>,
+    /// Another run of the same case (e.g. serial, for a --np 2 run): compare its A and U
+    /// cell by cell at every common write time.
+    #[arg(long)]
+    pub against: Option<PathBuf>,
+    /// Largest allowed difference to --against (any component, cell and time).
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    pub against_tol: f64,
 }
 
 const CROSSCHECK_HELP: &str = "\
@@ -81,7 +90,55 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         plot_fig8(plot, &c, visc, &args.micro)?;
         eprintln!("  wrote {}", plot.display());
     }
+    let mut against_failed = None;
+    if let Some(other) = &args.against {
+        if !(args.against_tol.is_finite() && args.against_tol >= 0.0) {
+            bail!("--against-tol must be a finite number >= 0");
+        }
+        for field in [c.object.field.as_str(), "U"] {
+            let d = compare_cases(&args.dir, other, field)
+                .with_context(|| format!("--against {}", other.display()))?;
+            let comps = if d.max.len() == 6 {
+                COMPONENT_NAMES.to_vec()
+            } else {
+                ["x", "y", "z"].iter().take(d.max.len()).copied().collect()
+            };
+            eprintln!(
+                "  vs {}: max |{field} - {field}_other| over all cells at {} common times: {:.3e} ({}){}",
+                other.display(),
+                d.times.len(),
+                d.max_abs(),
+                comps
+                    .iter()
+                    .zip(&d.max)
+                    .map(|(n, (v, t))| format!("{n} {v:.1e} at t = {t}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if d.missing.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {} times missing there", d.missing.len())
+                }
+            );
+            let m = d.max_abs();
+            if m.is_nan() || m > args.against_tol || !d.missing.is_empty() {
+                against_failed = Some(format!(
+                    "{field} differs from {} by {m:.3e} (--against-tol {:e}){}",
+                    other.display(),
+                    args.against_tol,
+                    if d.missing.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", and it lacks times {}", d.missing.join(" "))
+                    }
+                ));
+            }
+        }
+    }
     let m = c.max_abs_diff();
+    if let Some(msg) = against_failed {
+        bail!("{msg}");
+    }
     if m.is_nan() || m > args.tol {
         bail!(
             "max |dA| = {m:.3e} between OpenFOAM and foamfit exceeds --tol {:e}",
@@ -159,16 +216,16 @@ fn report(c: &Crosscheck, visc: &str) {
     );
     match &c.params {
         ParamsCheck::Matches => {
-            eprintln!("  parameters: controlDict matches constant/foamfitParams.toml")
+            eprintln!("  parameters: controlDict matches foamfitParams.toml")
         }
         ParamsCheck::Missing => {
-            eprintln!("  parameters: no constant/foamfitParams.toml, controlDict values used")
+            eprintln!("  parameters: no foamfitParams.toml, controlDict values used")
         }
-        ParamsCheck::Unreadable(e) => eprintln!(
-            "  warning: constant/foamfitParams.toml unreadable ({e}); controlDict values used"
-        ),
+        ParamsCheck::Unreadable(e) => {
+            eprintln!("  warning: foamfitParams.toml unreadable ({e}); controlDict values used")
+        }
         ParamsCheck::Differs(d) => eprintln!(
-            "  warning: controlDict differs from constant/foamfitParams.toml: {}; controlDict values used",
+            "  warning: controlDict differs from foamfitParams.toml: {}; controlDict values used",
             d.join(", ")
         ),
     }

@@ -70,7 +70,7 @@ pub struct CuboidArgs {
     /// writeFormat of the results: ascii or binary.
     #[arg(long, default_value = "ascii")]
     pub format: WriteFormat,
-    /// Compress the written fields (writeCompression on).
+    /// Compress the written fields (writeCompression on; v1912 compresses ASCII only).
     #[arg(long)]
     pub compress: bool,
 }
@@ -86,7 +86,7 @@ Writes blockMeshDict (one hex block), 0/U = (0, G x1, 0) (initial field and fixe
 the walls normal to x1, zeroGradient on the others, as in the paper), 0/p, 0/A =
 diag(1,0,0), controlDict (pimpleFoam, fixed deltaT, the fiberOrientation function object
 with the effective aspect ratio computed from params.toml), fvSchemes, fvSolution,
-decomposeParDict, transportProperties, fvOptions (aniso) and constant/foamfitParams.toml
+decomposeParDict, transportProperties, fvOptions (aniso) and foamfitParams.toml
 (a copy of the parameters file). The plugin library is taken from $FOAMFIT_PLUGIN_DIR/lib
 or else from this repository's build/of-plugin/lib.
 
@@ -128,7 +128,8 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
     let cells: [usize; 3] = parse_list(&a.cells, "--cells")?;
     let size: [f64; 3] = match &a.size {
         Some(s) => parse_list(s, "--size")?,
-        None => cells.map(|n| n as f64 * DEFAULT_CELL_SIZE),
+        // (in mm first: 50 * 1.75 / 1000 prints as 0.0875)
+        None => cells.map(|n| n as f64 * (DEFAULT_CELL_SIZE * 1e3) / 1e3),
     };
     if !(a.dt.is_finite() && a.dt > 0.0) {
         bail!("--dt must be > 0, got {}", a.dt);
@@ -145,6 +146,11 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         bail!(
             "--write-interval {interval} is not a whole number of steps of --dt {}",
             a.dt
+        );
+    }
+    if a.compress && a.format == WriteFormat::Binary {
+        eprintln!(
+            "note: OpenFOAM v1912 ignores writeCompression for binary files (\"Disabled binary format compression\"); use --format ascii --compress for .gz files"
         );
     }
     let source = ParamsSource::load(&a.params)?;
@@ -218,7 +224,7 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         spec.shear_rate
     );
     eprintln!(
-        "  plugin {}; parameters copied to constant/foamfitParams.toml (sha256 {})",
+        "  plugin {}; parameters copied to foamfitParams.toml (sha256 {})",
         spec.plugin_library.display(),
         s.params_sha256
     );

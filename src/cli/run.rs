@@ -12,8 +12,8 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// Case directory (e.g. written by `foamfit prepare cuboid`).
     pub dir: PathBuf,
-    /// MPI ranks: more than 1 decomposes (scotch), runs `mpirun -np N SOLVER -parallel`
-    /// and reconstructs.
+    /// MPI ranks: more than 1 decomposes (simple, slabs along x2), runs
+    /// `mpirun -np N SOLVER -parallel` and reconstructs.
     #[arg(long, default_value_t = 1)]
     pub np: usize,
     /// Keep earlier results (by default time directories after 0, processor*, log.* and
@@ -77,7 +77,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         s.solver_wall.as_secs_f64(),
         match (s.cpu_per_step, s.execution_time) {
             (Some(c), Some(e)) => format!(
-                ", ExecutionTime {e} s, {:.3} ms CPU per step (rank 0, without the first step)",
+                ", ExecutionTime {e} s, {:.3} ms CPU per step (rank 0, without the first and last step)",
                 c * 1e3
             ),
             _ => String::new(),

@@ -22,8 +22,10 @@
 //!   matrix viscosity (Newtonian), or `eta23` of eq. 11, the isotropic part of the fiber
 //!   suspension's viscosity (anisotropic; the fvOption adds the rest explicitly);
 //! * `system/fvSchemes`, `system/fvSolution`, `system/decomposeParDict`;
-//! * `constant/foamfitParams.toml`: a verbatim copy of the parameters file, with its
-//!   SHA-256 and path in a comment header.
+//! * `foamfitParams.toml` (in the case folder itself: OpenFOAM utilities such as
+//!   `postProcess` try to read every file in `constant/` as an OpenFOAM object and warn):
+//!   a verbatim copy of the parameters file, with its SHA-256 and path in a comment
+//!   header.
 //!
 //! All files are plain dictionaries with the `FoamFile` header, written by
 //! [`super::dict`], readable by `foamDictionary`.
@@ -47,7 +49,7 @@ pub const PLUGIN_LIBRARY: &str = "libfoamfitFiber.so";
 pub const PLUGIN_DIR_ENV: &str = "FOAMFIT_PLUGIN_DIR";
 
 /// Where the copy of the parameters file goes, relative to the case.
-pub const PARAMS_COPY: &str = "constant/foamfitParams.toml";
+pub const PARAMS_COPY: &str = "foamfitParams.toml";
 
 /// Name of the function object entry in `controlDict`.
 pub const FUNCTION_OBJECT: &str = "fiberOrientation";
@@ -157,7 +159,7 @@ impl CuboidSpec {
         let cells = [8, 10, 10];
         CuboidSpec {
             cells,
-            size: cells.map(|n| n as f64 * DEFAULT_CELL_SIZE),
+            size: cells.map(|n| n as f64 * (DEFAULT_CELL_SIZE * 1e3) / 1e3),
             shear_rate: 1.0,
             end_time: 300.0,
             dt: 0.025,
@@ -791,12 +793,26 @@ fn fv_solution() -> FoamFileWriter {
     file("dictionary", "system", "fvSolution", "Solvers.", body)
 }
 
-/// `system/decomposeParDict` for `n` subdomains (scotch).
+/// `system/decomposeParDict` for `n` subdomains: `simple`, `n` slabs along x2 (Debian's
+/// scotch, metis and kahip decomposition libraries are stubs that only print an error).
 pub fn decompose_par_dict(n: usize) -> FoamFileWriter {
     let body = Dict::new()
-        .comment("`foamfit run --np N` rewrites numberOfSubdomains when it differs")
+        .comment(
+            "`foamfit run --np N` rewrites this file when numberOfSubdomains differs from N.\n\
+             Debian's scotch, metis and kahip libraries are stubs: simple slabs along x2.",
+        )
         .entry("numberOfSubdomains", n)
-        .entry("method", Value::word("scotch"));
+        .entry("method", Value::word("simple"))
+        .blank()
+        .sub(
+            "simpleCoeffs",
+            Dict::new()
+                .entry(
+                    "n",
+                    Value::list([1, n.min(i32::MAX as usize) as i32, 1].map(Value::from)),
+                )
+                .entry("delta", 0.001),
+        );
     file(
         "dictionary",
         "system",

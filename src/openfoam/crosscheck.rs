@@ -15,7 +15,7 @@
 //! clipping rule and eigen-decomposition), plus a Dormand-Prince reference
 //! (`rtol` 1e-10) for the time discretisation error.
 //!
-//! The copy `constant/foamfitParams.toml` written by `foamfit prepare` is compared with the
+//! The copy `foamfitParams.toml` written by `foamfit prepare` is compared with the
 //! controlDict values; a difference is reported, the controlDict values are integrated.
 
 use std::path::{Path, PathBuf};
@@ -188,7 +188,7 @@ impl FiberObject {
     }
 }
 
-/// How the case's parameters compare with `constant/foamfitParams.toml`.
+/// How the case's parameters compare with `foamfitParams.toml`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ParamsCheck {
     /// No copy in the case.
@@ -591,6 +591,120 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
         reference,
         params,
         decomposed,
+    })
+}
+
+/// The difference between the same field in two runs of a case (e.g. parallel and serial).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseDiff {
+    pub field: String,
+    /// Time directories (after 0) present in both, as named in the first case.
+    pub times: Vec<String>,
+    /// Time directories of the first case missing in the second.
+    pub missing: Vec<String>,
+    /// Per component, over all cells and common times: the largest difference and the time.
+    pub max: Vec<(f64, f64)>,
+}
+
+impl CaseDiff {
+    pub fn max_abs(&self) -> f64 {
+        self.max.iter().map(|d| d.0).fold(0.0, |m: f64, d| {
+            if d.is_nan() || m.is_nan() {
+                f64::NAN
+            } else {
+                m.max(d)
+            }
+        })
+    }
+}
+
+fn result_dirs(case: &Path) -> Result<Vec<(f64, String)>, FoamError> {
+    let mut dirs: Vec<(f64, String)> = time_dirs(case)?
+        .into_iter()
+        .filter(|(t, _)| *t > 0.0)
+        .map(|(t, p)| (t, dir_name(&p)))
+        .collect();
+    if dirs.is_empty() {
+        if let Some(p0) = processor_dirs(case)?.first() {
+            dirs = time_dirs(p0)?
+                .into_iter()
+                .filter(|(t, _)| *t > 0.0)
+                .map(|(t, p)| (t, dir_name(&p)))
+                .collect();
+        }
+    }
+    Ok(dirs)
+}
+
+/// Compares `field` of `a` and `b` cell by cell at every time directory of `a` (after 0)
+/// that `b` has too (serial or reconstructed from `processor*`).
+pub fn compare_cases(a: &Path, b: &Path, field: &str) -> Result<CaseDiff, CrosscheckError> {
+    let da = result_dirs(a)?;
+    let db = result_dirs(b)?;
+    if da.is_empty() {
+        return Err(case_err(a, "no time directories after 0"));
+    }
+    let mut times = Vec::new();
+    let mut missing = Vec::new();
+    let mut max: Vec<(f64, f64)> = Vec::new();
+    for (t, name) in &da {
+        let Some((_, other)) = db
+            .iter()
+            .find(|(u, _)| (u - t).abs() <= 1e-9 * t.abs().max(1.0))
+        else {
+            missing.push(name.clone());
+            continue;
+        };
+        let fa = read_case_field(a, name, field)?;
+        let fb = read_case_field(b, other, field)?;
+        let nc = fa.class.kind.n_components();
+        if fb.class.kind != fa.class.kind {
+            return Err(case_err(
+                &fb.source,
+                format!("{} here, {} in {}", fb.class, fa.class, fa.source.display()),
+            ));
+        }
+        let n = fa
+            .n_cells()
+            .or(fb.n_cells())
+            .map(Ok)
+            .unwrap_or_else(|| mesh_n_cells(a))?;
+        let va = fa.expand(n)?;
+        let vb = fb.expand(n)?;
+        if va.len() != vb.len() {
+            return Err(case_err(
+                &fb.source,
+                format!(
+                    "{} values here, {} in {}",
+                    vb.len(),
+                    va.len(),
+                    fa.source.display()
+                ),
+            ));
+        }
+        if max.is_empty() {
+            max = vec![(0.0, 0.0); nc];
+        }
+        for (i, (x, y)) in va.iter().zip(&vb).enumerate() {
+            let d = (x - y).abs();
+            let k = i % nc;
+            if d > max[k].0 || d.is_nan() {
+                max[k] = (d, *t);
+            }
+        }
+        times.push(name.clone());
+    }
+    if times.is_empty() {
+        return Err(case_err(
+            b,
+            format!("no time directory in common with {}", a.display()),
+        ));
+    }
+    Ok(CaseDiff {
+        field: field.to_string(),
+        times,
+        missing,
+        max,
     })
 }
 

@@ -114,7 +114,7 @@ pub struct RunSummary {
     /// Wall time of the solver (including MPI start-up).
     pub solver_wall: Duration,
     /// Solver CPU time per step from its `ExecutionTime` lines, without the first step
-    /// (start-up), when there are at least two steps.
+    /// (start-up) and, with three steps or more, the last (the final write).
     pub cpu_per_step: Option<f64>,
     /// `ExecutionTime` at the end.
     pub execution_time: Option<f64>,
@@ -184,7 +184,10 @@ fn run_logged(
 ) -> Result<(), RunError> {
     let file = fs::File::create(log).map_err(io_err(log))?;
     let err_file = file.try_clone().map_err(io_err(log))?;
-    cmd.current_dir(case)
+    // OpenFOAM warns "PWD is not the cwd()" unless PWD names the working directory.
+    let abs = fs::canonicalize(case).map_err(io_err(case))?;
+    cmd.current_dir(&abs)
+        .env("PWD", &abs)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::from(err_file));
@@ -441,9 +444,14 @@ pub fn run_case(
             time: "any time (no time directory after 0)".into(),
         });
     }
-    let cpu_per_step = (exec_times.len() >= 2).then(|| {
-        (exec_times[exec_times.len() - 1] - exec_times[0]) / (exec_times.len() - 1) as f64
-    });
+    // Step k's ExecutionTime line follows its runTime.write(); the function objects of
+    // step k run in the time loop's runTime.run() before step k + 1, so the difference of
+    // consecutive lines is one step with one execution of each function object.
+    let cpu_per_step = match exec_times.len() {
+        0 | 1 => None,
+        2 => Some(exec_times[1] - exec_times[0]),
+        n => Some((exec_times[n - 2] - exec_times[0]) / (n - 2) as f64),
+    };
     Ok(RunSummary {
         solver,
         np: opts.np,
