@@ -262,7 +262,7 @@ impl Params {
 
     /// Writes the file atomically, with a comment header.
     pub fn save(&self, path: &Path, header: &str) -> std::io::Result<()> {
-        let body = toml::to_string_pretty(self).map_err(std::io::Error::other)?;
+        let body = toml::to_string(self).map_err(std::io::Error::other)?;
         let mut text = String::new();
         for line in header.lines() {
             text.push_str("# ");
