@@ -60,6 +60,11 @@ pub struct CuboidArgs {
     /// Kinematic matrix viscosity in m2/s (1000 Pa s / 1000 kg/m3).
     #[arg(long, default_value_t = DEFAULT_NU, allow_hyphen_values = true)]
     pub nu: f64,
+    /// Viscosity the solver treats implicitly with --viscosity aniso, m2/s (the fvOption
+    /// adds the rest explicitly). [default: 1.1 x the largest directional viscosity of
+    /// eqs. 10-11, which keeps the semi-implicit update stable]
+    #[arg(long, allow_hyphen_values = true)]
+    pub nu_implicit: Option<f64>,
     /// Shear rate G in 1/s: U = (0, G x1, 0).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub shear_rate: f64,
@@ -164,6 +169,7 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         write_every: every.round() as usize,
         viscosity: a.viscosity,
         nu_matrix: a.nu,
+        nu_implicit: a.nu_implicit,
         projection: a.projection == OnOff::On,
         a0: source
             .params
@@ -216,7 +222,12 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         s.nu_implicit,
         match (spec.viscosity, s.volume_fraction) {
             (Viscosity::Anisotropic, Some(phi)) => format!(
-                " (eta23; fvOption with phi {phi}, r {})",
+                " ({}; fvOption with phi {phi}, r {})",
+                if spec.nu_implicit.is_some() {
+                    "--nu-implicit"
+                } else {
+                    "1.1 x the largest directional viscosity"
+                },
                 s.geometric_aspect_ratio
             ),
             _ => String::new(),

@@ -19,8 +19,14 @@
 //! * `constant/fvOptions` (anisotropic viscosity only): the `anisotropicViscosity`
 //!   fvOption with the *geometric* aspect ratio and the volume fraction (paper eq. 11);
 //! * `constant/transportProperties`: the viscosity the solver treats implicitly: the
-//!   matrix viscosity (Newtonian), or `eta23` of eq. 11, the isotropic part of the fiber
-//!   suspension's viscosity (anisotropic; the fvOption adds the rest explicitly);
+//!   matrix viscosity (Newtonian), or (anisotropic) [`STABILITY_MARGIN`] times the largest
+//!   directional viscosity of eqs. 10-11 over all orientation states and deformations,
+//!   [`max_directional_viscosity`]. The fvOption adds `tau(A, D) - 2 nu dev(D)`
+//!   explicitly; with `nu` at least the largest directional viscosity that explicit part
+//!   only removes viscosity and the semi-implicit update is stable. With `nu = eta23` (the
+//!   isotropic part) the explicit remainder is up to 3x larger than the implicit part
+//!   along aligned fibers and the run blows up when A stays aligned (seen within 6 s with
+//!   A frozen at diag(1,0,0));
 //! * `system/fvSchemes`, `system/fvSolution`, `system/decomposeParDict`;
 //! * `foamfitParams.toml` (in the case folder itself: OpenFOAM utilities such as
 //!   `postProcess` try to read every file in `constant/` as an OpenFOAM object and warn):
@@ -140,6 +146,9 @@ pub struct CuboidSpec {
     pub viscosity: Viscosity,
     /// Kinematic matrix viscosity, m2/s.
     pub nu_matrix: f64,
+    /// The viscosity the solver treats implicitly with the anisotropic viscosity, m2/s.
+    /// `None`: [`STABILITY_MARGIN`] times [`max_directional_viscosity`].
+    pub nu_implicit: Option<f64>,
     /// The plugin's projection onto physical states after each step.
     pub projection: bool,
     /// Initial orientation (A11, A12, A13, A22, A23, A33).
@@ -166,6 +175,7 @@ impl CuboidSpec {
             write_every: 40,
             viscosity: Viscosity::Anisotropic,
             nu_matrix: DEFAULT_NU,
+            nu_implicit: None,
             projection: true,
             a0: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             format: WriteFormat::Ascii,
@@ -232,6 +242,11 @@ impl CuboidSpec {
                 "matrix viscosity must be > 0, got {}",
                 self.nu_matrix
             ));
+        }
+        if let Some(nu) = self.nu_implicit {
+            if !(nu.is_finite() && nu > 0.0) {
+                return bad(format!("implicit viscosity must be > 0, got {nu}"));
+            }
         }
         if self.a0.iter().any(|x| !x.is_finite()) {
             return bad("initial orientation must be finite".into());
@@ -472,12 +487,35 @@ pub fn write_cuboid(
     })
 }
 
-/// transportProperties nu: eta23 (eq. 11) with the fiber stress, else the matrix's.
+/// Factor on [`max_directional_viscosity`] for the implicit viscosity.
+pub const STABILITY_MARGIN: f64 = 1.1;
+
+/// The largest directional viscosity `mu = (D : tau(A, D)) / (2 D : D)` of eqs. 9-11 over
+/// all orientation states `A = <p p>` and traceless `D`, for the exact fourth-order tensor
+/// `A4 = <p p p p>`. With trace-free `D`, `D : tau = c1 X + 4 c3 Y + 2 eta23 D:D` where
+/// `c1 = eta11 - 4 eta12 + eta23`, `c3 = eta12 - eta23`, `X = D:A4:D = <(p.D.p)^2>` and
+/// `Y = tr(A D D) = <|D p|^2>`; `0 <= X <= Y <= 2/3 D:D` (Cauchy-Schwarz, and the largest
+/// squared eigenvalue of a traceless `D`), so
+/// `mu <= eta23 + max(c1 + 4 c3, 4 c3, 0)/3`, reached by aligned fibers under extension
+/// along them when `c1 + 4 c3` is the largest.
+pub fn max_directional_viscosity(eta: &crate::material::PipesViscosities) -> f64 {
+    let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
+    let c3 = eta.eta12 - eta.eta23;
+    eta.eta23 + (c1 + 4.0 * c3).max(4.0 * c3).max(0.0) / 3.0
+}
+
+/// transportProperties nu: with the fiber stress [`STABILITY_MARGIN`] times the largest
+/// directional viscosity (unless `nu_implicit` is given), else the matrix's.
 fn implicit_viscosity(spec: &CuboidSpec, params: &Params) -> f64 {
     match (spec.viscosity, params.fiber.volume_fraction) {
-        (Viscosity::Anisotropic, Some(phi)) => {
-            pipes_viscosities(spec.nu_matrix, phi, params.fiber.aspect_ratio).eta23
-        }
+        (Viscosity::Anisotropic, Some(phi)) => spec.nu_implicit.unwrap_or_else(|| {
+            STABILITY_MARGIN
+                * max_directional_viscosity(&pipes_viscosities(
+                    spec.nu_matrix,
+                    phi,
+                    params.fiber.aspect_ratio,
+                ))
+        }),
         _ => spec.nu_matrix,
     }
 }
@@ -825,15 +863,33 @@ pub fn decompose_par_dict(n: usize) -> FoamFileWriter {
 fn transport_properties(spec: &CuboidSpec, params: &Params) -> FoamFileWriter {
     let nu = implicit_viscosity(spec, params);
     let comment = match spec.viscosity {
-        Viscosity::Anisotropic => format!(
-            "Implicit part of the suspension's viscosity: eta23 of paper eq. 11 for the matrix\n\
-             viscosity nu_M = {} m2/s and phi = {} (eta23 = nu_M/(1 - phi/phi_max)^2, the\n\
-             isotropic part); constant/fvOptions adds tau(A, D) - 2 eta23 dev(D) explicitly.\n\
-             nu_M = {} m2/s is the paper's 1000 Pa s over a density of 1000 kg/m3.",
-            spec.nu_matrix,
-            params.fiber.volume_fraction.unwrap_or(f64::NAN),
-            spec.nu_matrix
-        ),
+        Viscosity::Anisotropic => {
+            let eta = pipes_viscosities(
+                spec.nu_matrix,
+                params.fiber.volume_fraction.unwrap_or(0.0),
+                params.fiber.aspect_ratio,
+            );
+            format!(
+                "Implicit part of the suspension's viscosity. Matrix nu_M = {} m2/s (the paper's\n\
+                 1000 Pa s over 1000 kg/m3); paper eq. 11 with phi = {}, r = {}: eta11 = {:.6},\n\
+                 eta12 = {:.6}, eta23 = {:.6} m2/s. The largest directional viscosity of eq. 10\n\
+                 (aligned fibers, extension along them) is {:.6} m2/s; nu is {}.\n\
+                 constant/fvOptions adds tau(A, D) - 2 nu dev(D) explicitly: with nu at least\n\
+                 that large the explicit part only removes viscosity and the update is stable\n\
+                 (nu = eta23 blows up within 6 s when A stays aligned).",
+                spec.nu_matrix,
+                params.fiber.volume_fraction.unwrap_or(f64::NAN),
+                params.fiber.aspect_ratio,
+                eta.eta11,
+                eta.eta12,
+                eta.eta23,
+                max_directional_viscosity(&eta),
+                match spec.nu_implicit {
+                    Some(_) => "given by --nu-implicit".to_string(),
+                    None => format!("{STABILITY_MARGIN} times that"),
+                }
+            )
+        }
         Viscosity::Newtonian => format!(
             "Newtonian: the matrix viscosity only, nu_M = {} m2/s (the paper's 1000 Pa s over a\n\
              density of 1000 kg/m3).",
@@ -875,7 +931,7 @@ fn fv_options(spec: &CuboidSpec, params: &Params) -> Result<FoamFileWriter, Case
         .entry("aspectRatio", params.fiber.aspect_ratio)
         .comment("Matrix viscosity nu_M, m2/s (1000 Pa s / 1000 kg/m3)")
         .entry("nu", spec.nu_matrix)
-        .comment("nuImplicit: not given, read from transportProperties (eta23)");
+        .comment("nuImplicit: not given, read from transportProperties (nu)");
     let body = Dict::new()
         .comment("Anisotropic (Pipes) viscosity of the suspension, paper eqs. 9-11")
         .sub(
@@ -1042,6 +1098,39 @@ mod tests {
             assert!((v[1] - x1).abs() < 1e-15 && v[0] == 0.0 && v[2] == 0.0);
         }
         assert_eq!(spec.cell_index(7, 9, 9), 799);
+    }
+
+    #[test]
+    fn directional_viscosity_bound_is_reached_and_not_exceeded() {
+        // Exact A4 of aligned fibers along x1, A = e1 e1: D:A4:D = D11^2,
+        // tr(A D D) = D11^2 + D12^2 + D13^2.
+        let eta = pipes_viscosities(1.0, 0.1, 22.16);
+        let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
+        let c3 = eta.eta12 - eta.eta23;
+        let mu = |d: [f64; 6]| {
+            let [d11, d12, d13, d22, d23, d33] = d;
+            let dd = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * (d12 * d12 + d13 * d13 + d23 * d23);
+            let dtau = c1 * d11 * d11
+                + 4.0 * c3 * (d11 * d11 + d12 * d12 + d13 * d13)
+                + 2.0 * eta.eta23 * dd;
+            dtau / (2.0 * dd)
+        };
+        let bound = max_directional_viscosity(&eta);
+        let top = mu([2.0, 0.0, 0.0, -1.0, 0.0, -1.0]);
+        assert!((top - bound).abs() < 1e-12 * bound, "{top} vs {bound}");
+        let mut x: u64 = 12345;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..10_000 {
+            let mut d = [rnd(), rnd(), rnd(), rnd(), rnd(), 0.0];
+            d[5] = -d[0] - d[3];
+            assert!(mu(d) <= bound * (1.0 + 1e-12) && mu(d) > 0.0);
+        }
+        assert!((bound - 4.069).abs() < 0.001, "{bound}");
     }
 
     #[test]

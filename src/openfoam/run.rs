@@ -365,7 +365,7 @@ pub fn run_case(
     } else {
         solver.clone()
     };
-    run_logged(cmd, &tool_name, case, &log, |line| {
+    let solved = run_logged(cmd, &tool_name, case, &log, |line| {
         if let Some(t) = line
             .strip_prefix("Time = ")
             .and_then(|s| s.trim().parse::<f64>().ok())
@@ -387,10 +387,12 @@ pub fn run_case(
                 }
             }
         }
-    })?;
+    });
     let solver_wall = start.elapsed();
-    logs.push(log.clone());
+    // A library that did not load explains a failure too (e.g. an unknown fvOption type).
     check_log(&log)?;
+    solved?;
+    logs.push(log.clone());
 
     if opts.np > 1 {
         progress(Progress::Tool("reconstructPar".into()));
