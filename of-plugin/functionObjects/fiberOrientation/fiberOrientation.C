@@ -78,20 +78,27 @@ Foam::functionObjects::fiberOrientation::orientationField()
 
 Foam::label Foam::functionObjects::fiberOrientation::project
 (
-    volSymmTensorField& A
+    volSymmTensorField& A,
+    scalar& minEig,
+    scalar& maxTrErr
 ) const
 {
     label nProjected = 0;
     symmTensorField& Ai = A.primitiveFieldRef();
+    minEig = GREAT;
+    maxTrErr = 0;
 
     // As foamfit's integrators (--project): states with a negative
     // eigenvalue or |tr A - 1| > 1e-12 are replaced by
-    // sum_n max(l_n, 0)/s e_n e_n, s = sum_n max(l_n, 0)
+    // sum_n max(l_n, 0)/s e_n e_n, s = sum_n max(l_n, 0).
+    // The statistics (as statistics()) come from the same decomposition.
     forAll(Ai, celli)
     {
         const symmTensor& a = Ai[celli];
         const fiberEigen eig(a);
         const scalar drift = mag(a.xx() + a.yy() + a.zz() - 1);
+        minEig = min(minEig, eig.minValue());
+        maxTrErr = max(maxTrErr, mag(tr(a) - 1));
         if (eig.minValue() < 0 || drift > 1e-12)
         {
             scalar s = 0;
@@ -115,6 +122,8 @@ Foam::label Foam::functionObjects::fiberOrientation::project
 
     A.correctBoundaryConditions();
 
+    reduce(minEig, minOp<scalar>());
+    reduce(maxTrErr, maxOp<scalar>());
     return returnReduce(nProjected, sumOp<label>());
 }
 
@@ -287,9 +296,18 @@ bool Foam::functionObjects::fiberOrientation::execute()
             << dimVolume/dimTime << exit(FatalError);
     }
 
-    // Statistics of the new A, before any projection
+    // Statistics of the new A, before any projection (one eigen-decomposition
+    // per cell for both)
     scalar minEig, maxTrErr;
-    statistics(A, minEig, maxTrErr);
+    label nProjected = 0;
+    if (projection_)
+    {
+        nProjected = project(A, minEig, maxTrErr);
+    }
+    else
+    {
+        statistics(A, minEig, maxTrErr);
+    }
 
     Log << type() << ' ' << name() << " execute: " << A.name()
         << ": min eigenvalue = " << minEig
@@ -297,7 +315,6 @@ bool Foam::functionObjects::fiberOrientation::execute()
 
     if (projection_)
     {
-        const label nProjected = project(A);
         Log << ", projected cells = " << nProjected;
     }
 

@@ -184,8 +184,14 @@ class fiberOrientation
         //- Return the registered orientation field, reading it on first use
         volSymmTensorField& orientationField();
 
-        //- Clip negative eigenvalues and renormalise; returns cells changed
-        label project(volSymmTensorField& A) const;
+        //- Clip negative eigenvalues and renormalise; returns cells changed.
+        //  Also gives statistics() of A before the projection.
+        label project
+        (
+            volSymmTensorField& A,
+            scalar& minEig,
+            scalar& maxTrErr
+        ) const;
 
         //- Smallest eigenvalue and max |tr A - 1| over all cells
         void statistics
