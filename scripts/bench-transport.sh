@@ -19,7 +19,8 @@
 #
 # Environment: FOAMFIT (the foamfit binary; default target/release/foamfit, built if
 # missing), REPEATS (default 3), BENCH_DIR (work folder; default a temporary one),
-# KEEP=1 (keep the cases), CUBOID_STEPS (default 400), BOX_STEPS (default 30).
+# KEEP=1 (keep the cases), CUBOID_STEPS (default 400), BOX_STEPS (default 30), CASES
+# (default "cuboid box").
 set -euo pipefail
 
 REPO_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -62,6 +63,7 @@ echo "| case | cells | viscosity | steps | with [ms/step] | without [ms/step] | 
 echo "|------|------:|-----------|------:|---------------:|------------------:|------:|--------------------:|-------------------------:|"
 for spec in "cuboid 8,10,10 $CUBOID_STEPS 800" "box 40,50,50 $BOX_STEPS 100000"; do
     read -r name cells steps ncells <<<"$spec"
+    [[ " ${CASES:-cuboid box} " == *" $name "* ]] || continue
     end=$(awk -v n="$steps" -v dt="$DT" 'BEGIN { printf "%.10g", n*dt }')
     for visc in newtonian aniso; do
         with="$WORK/$name-$visc-with"

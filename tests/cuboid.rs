@@ -202,6 +202,9 @@ fn prepare_run_crosscheck_passes() {
         s(&plot),
         "--csv",
         s(&csv),
+        "--micro",
+        s(&repo().join("data/sph/meyer2020/volfrac10/1/A.csv")),
+        s(&repo().join("data/sph/meyer2020/volfrac10/2/A.csv")),
     ]));
     assert!(e.contains("max |dA| ="), "{e}");
     assert!(e.contains("controlDict matches foamfitParams.toml"), "{e}");

@@ -24,7 +24,7 @@
 //!   [`max_directional_viscosity`]. The fvOption adds `tau(A, D) - 2 nu dev(D)`
 //!   explicitly; with `nu` at least the largest directional viscosity that explicit part
 //!   only removes viscosity and the semi-implicit update is stable. With `nu = eta23` (the
-//!   isotropic part) the explicit remainder is up to 3x larger than the implicit part
+//!   isotropic part) the explicit remainder is more than twice the implicit part
 //!   along aligned fibers and the run blows up when A stays aligned (seen within 6 s with
 //!   A frozen at diag(1,0,0));
 //! * `system/fvSchemes`, `system/fvSolution`, `system/decomposeParDict`;
@@ -815,10 +815,10 @@ fn fv_solution() -> FoamFileWriter {
             "PIMPLE",
             Dict::new()
                 .comment(
-                    "No momentum predictor: with the viscous numbers nu dt/dx^2 of this case\n\
-                     (10 to 10^4) PISO with the predictor amplifies round-off until the run\n\
-                     blows up (within 20 s at dx = 1.75 mm, Newtonian as well as anisotropic);\n\
-                     without it U stays the exact shear field.",
+                    "No momentum predictor: at the viscous numbers nu dt/dx^2 of this case\n\
+                     (4e3 to 1.5e5 with 1.75 mm cells) PISO with the predictor amplifies\n\
+                     round-off until the run blows up (within 20 s, Newtonian as well as\n\
+                     anisotropic); without it U stays the exact shear field.",
                 )
                 .entry("momentumPredictor", Value::word("no"))
                 .entry("nOuterCorrectors", 1)
