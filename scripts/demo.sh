@@ -9,6 +9,8 @@
 # 2. fit: FT, RSC and ARD-RSC to the bundled SPH data (Meyer et al. 2020, 10 vol-%).
 # 3. OpenFOAM: the cuboid shear case with the fitted ARD-RSC, run with the plugin, and the
 #    Rust/OpenFOAM cross-check (paper Sect. 3.3.1 and Fig. 8).
+# 4. compare: the paper's four parameter sets on a small OpenFOAM slab case against the
+#    SYNTHETIC CT profiles of data/ct (MSE table, Figs. 9-12-like plots).
 set -euo pipefail
 REPO_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$REPO_DIR"
@@ -42,5 +44,27 @@ if "$FF" prepare --help >/dev/null 2>&1; then
     "$FF" run "$OUT/cuboid"
     "$FF" crosscheck "$OUT/cuboid" --plot "$OUT/cuboid/crosscheck.png"
 fi
+
+echo "== 4. compare: four models (paper Tables 3/4, Phelps & Tucker) on a slab case against the"
+echo "      SYNTHETIC CT profiles in data/ct (the plate scene does not fill yet: docs/plate.md)"
+A=15.42183412736   # effective aspect ratio of r = 22.16 (eq. 17)
+mkdir -p "$OUT/compare"
+CMP="$(cd "$OUT/compare" && pwd)"
+SLAB_MODEL="model FT; aspectRatio $A; CI 0.0038;" SLAB_OUT="$CMP/ft-bay" \
+    bash tests/data/compare/make-slab.sh > "$CMP/log.ft-bay"
+SLAB_MODEL="model FT; aspectRatio $A; CI 0.0010;" SLAB_OUT="$CMP/ft-micro" \
+    bash tests/data/compare/make-slab.sh > "$CMP/log.ft-micro"
+SLAB_MODEL="model ARD-RSC; aspectRatio $A; kappa 0.0333333333333333; b (1.924e-4 5.839e-3 0.04 1.168e-5 0);" \
+    SLAB_OUT="$CMP/ard-soa" bash tests/data/compare/make-slab.sh > "$CMP/log.ard-soa"
+SLAB_MODEL="model ARD-RSC; aspectRatio $A; kappa 0.5275; b (8.2314e-04 2.6519e-12 0.0099 6.5115e-15 2.3331e-14);" \
+    SLAB_OUT="$CMP/ard-micro" bash tests/data/compare/make-slab.sh > "$CMP/log.ard-micro"
+"$FF" compare data/ct/ct1-synthetic.csv data/ct/ct2-synthetic.csv \
+    --case "$CMP/ft-bay" --label "FT C_I Bay" --case "$CMP/ft-micro" --label "FT C_I Micro" \
+    --case "$CMP/ard-soa" --label "ARD-RSC SoA" --case "$CMP/ard-micro" --label "ARD-RSC Micro" \
+    --out "$CMP/mse.csv" --plot "$CMP/profiles.png"
+"$FF" profile "$CMP"/{ft-bay,ft-micro,ard-soa,ard-micro} --label "FT C_I Bay" \
+    --label "FT C_I Micro" --label "ARD-RSC SoA" --label "ARD-RSC Micro" --along-flow surface \
+    --ct data/ct/ct1-synthetic.csv --ct-position CT1 --ct data/ct/ct2-synthetic.csv \
+    --ct-position CT2 --to 300 --out "$CMP/along-surface.csv" --plot "$CMP/along-surface.png"
 
 echo "== done: results in $OUT/"
