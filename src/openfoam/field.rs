@@ -537,6 +537,19 @@ fn values_of(
                 )),
             }
         }
+        // `nonuniform 0()`: what decomposePar writes for a patch with no faces on a
+        // processor (no `List<T>` word, so no element type: take the field's).
+        [n, z, open, close]
+            if matches!(&n.kind, TokenKind::Word(w) if w == "nonuniform")
+                && matches!(z.kind, TokenKind::Int(0))
+                && matches!(open.kind, TokenKind::Punct('('))
+                && matches!(close.kind, TokenKind::Punct(')')) =>
+        {
+            Ok(FieldValues::NonUniform {
+                n_components: kind.n_components(),
+                data: Vec::new(),
+            })
+        }
         [] => Err(invalid(entry.loc, "empty value".into())),
         [t, ..] => Err(invalid(
             t.loc,
@@ -958,6 +971,21 @@ mod tests {
 
     const HEAD: &str =
         "FoamFile { version 2.0; format ascii; class volSymmTensorField; object A; }\n";
+
+    #[test]
+    fn empty_nonuniform_patch_value() {
+        // decomposePar writes this for a patch that has no faces on a processor.
+        let text = format!(
+            "{HEAD}internalField uniform (1 0 0 1 0 1);\n\
+             boundaryField {{ inlet {{ type fixedValue; value nonuniform 0(); }} }}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("A");
+        std::fs::write(&path, text).unwrap();
+        let f = read_field(&path).unwrap();
+        let v = f.patch("inlet").and_then(|p| p.value.as_ref()).unwrap();
+        assert_eq!(v.len(), Some(0));
+    }
 
     #[test]
     fn uniform_and_compact() {

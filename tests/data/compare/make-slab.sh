@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the golden OpenFOAM output under tests/data/compare/slab/ (serial) and
-# tests/data/compare/slab-decomposed/ (the same run decomposed in 2 along x2 (a split along x1 leaves a processor with an empty patch, written "value nonuniform 0();", which the field parser does not read yet)).
+# tests/data/compare/slab-decomposed/ (the same run decomposed in 2 along x2).
 #
 # The case: blockMesh slab of 6 x 3 x 11 cells, x1 0..0.3 m, x2 -0.015..0.015 m,
 # x3 0..0.002 m (sprue-side surface at x3 = 0). A fixed, asymmetric channel flow
