@@ -620,11 +620,9 @@ pub fn write_plate_case(
     )?;
 
     // system/decomposeParDict
-    let decomp = Dict::new()
-        .entry("numberOfSubdomains", 2)
-        .entry("method", Value::word("scotch"));
+    // Debian's scotch/metis/kahip are stubs: the cuboid's `simple` decomposition.
     write(
-        dictionary("decomposeParDict", "system", decomp),
+        crate::openfoam::case::decompose_par_dict(2),
         &out.join("system/decomposeParDict"),
     )?;
 
