@@ -40,9 +40,12 @@ Description
     - this option adds, explicitly, fvc::div(tauFiber) with
       tauFiber = tau(A, D) - 2 nuImplicit dev(D), evaluated with the current
       velocity gradient (the previous iterate) and the current A, so that
-      the sum is eq. 9. All fiber anisotropy is therefore explicit; choosing
-      the solver's nu close to eta23 (the isotropic part of the fiber
-      viscosity) keeps the explicit remainder small.
+      the sum is eq. 9. All fiber anisotropy is therefore explicit. For
+      stability the implicit viscosity must be at least the largest
+      directional viscosity of eq. 10 for the A at hand (aligned fibers: well
+      above eta23): with nu = eta23 the explicit remainder made the cuboid case
+      blow up at 6 s with A = diag(1,0,0); foamfit's cuboid case uses 1.1 times
+      the largest directional viscosity (docs/cuboid.md).
 
     Units: all viscosities here are kinematic (dynamic / density): the matrix
     viscosity is given as nu, or as mu together with a constant rho. In
