@@ -13,8 +13,8 @@ pub mod dict;
 pub mod error;
 pub mod field;
 pub mod parse;
-pub mod run;
 pub mod plate;
+pub mod run;
 
 pub use error::{FoamError, Loc};
 pub use field::{
