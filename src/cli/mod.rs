@@ -23,6 +23,8 @@ mod solve;
     about,
     long_about = None,
     propagate_version = true,
+    after_help = "Convention: L_ij = du_i/dx_j. The paper's simple shear u2 = G x1 (flow along x2, \
+                  gradient along x1) is L21 = G: --shear-rate G or --velocity-gradient '0,0,0;G,0,0;0,0,0'.",
     args_override_self = true
 )]
 struct Cli {
@@ -40,7 +42,7 @@ enum Command {
     Compare(compare::CompareArgs),
     /// A11, A22 along the flow path under the surface or in the midplane.
     Profile(profile::ProfileArgs),
-    /// Write an OpenFOAM case (the simple-shear cuboid) from a params.toml.
+    /// Write an OpenFOAM case from a params.toml: the simple-shear cuboid or the plate scene.
     Prepare(prepare::PrepareArgs),
     /// Run an OpenFOAM case: blockMesh, decomposePar, the solver, reconstructPar.
     Run(run::RunArgs),
