@@ -142,6 +142,7 @@ fn bad_input_gives_one_line_reason_and_non_zero_exit() {
     );
     assert_fails(&with(&["--t-end", "-1"]), "t-end");
     assert_fails(&with(&["--scheme", "implicit"]), "unknown scheme");
+    assert_fails(&with(&["--plot", "a.pdf"]), ".png or .svg");
     let mut rsc: Vec<&str> = FT.to_vec();
     rsc[2] = "rsc";
     let mut bad_kappa = rsc.clone();

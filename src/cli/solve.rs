@@ -303,6 +303,19 @@ pub fn write_csv(w: &mut dyn Write, tr: &Trajectory) -> std::io::Result<()> {
 
 pub fn run(args: SolveArgs) -> Result<()> {
     let r = resolve(&args)?;
+    // Refuse a bad plot name before solving, so no output is written for nothing.
+    if let Some(plot) = &args.plot {
+        let ext = plot
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("png") | Some("svg")) {
+            bail!(
+                "--plot {}: the extension must be .png or .svg",
+                plot.display()
+            );
+        }
+    }
     let spec = r
         .params
         .model_spec()
