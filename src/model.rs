@@ -497,6 +497,20 @@ mod tests {
     }
 
     #[test]
+    fn homogeneous_closure_contracts_at_any_trace() {
+        // A4 = tr(A) A4(A/tr A): A4:I = A even when the trace has drifted off 1.
+        for closure in ClosureKind::ALL.map(|k| k.build()) {
+            for a in random_states(20, 3) {
+                let drifted = a.scale(1.0 + 1e-3);
+                let a4 = closure_a4(closure.as_ref(), &drifted);
+                assert!(a4.ddot(&SymTensor::IDENTITY).max_abs_diff(&drifted) < 1e-12);
+                let [c] = closure_contract(closure.as_ref(), &drifted, &[SymTensor::IDENTITY]);
+                assert!(c.max_abs_diff(&drifted) < 1e-12, "{}", closure.name());
+            }
+        }
+    }
+
+    #[test]
     fn no_flow_gives_zero_rate_without_nan() {
         let flow = VelocityGradient::new(nalgebra::Matrix3::zeros());
         let a = SymTensor([0.5, 0.1, 0.0, 0.3, 0.0, 0.2]);
