@@ -461,6 +461,21 @@ pub struct Scene {
     pub sprue_surface_x3_mm: Option<f64>,
 }
 
+impl Scene {
+    /// The sprue-side surface: the user's side and `x3` where given, else the scene's. The
+    /// scene's surface `x3` is only used with the scene's own side.
+    pub fn surface(&self, side: Option<SprueSide>, x3_mm: Option<f64>) -> Surface {
+        let side = side.or(self.sprue_side).unwrap_or_default();
+        let scene_x3 = self
+            .sprue_surface_x3_mm
+            .filter(|_| self.sprue_side.is_none_or(|s| s == side));
+        Surface {
+            side,
+            x3_mm: x3_mm.or(scene_x3),
+        }
+    }
+}
+
 /// The scene file `foamfit prepare plate` copies into a plate case.
 pub const PLATE_SCENE_FILE: &str = "scene.toml";
 

@@ -120,21 +120,13 @@ fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
 }
 
 fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
-    let side = match &args.sprue_side {
-        Some(s) => s
-            .parse::<SprueSide>()
-            .map_err(|e| anyhow::anyhow!("--sprue-side: {e}"))?,
-        None => case.scene.sprue_side.unwrap_or_default(),
-    };
-    // the scene's surface x3 belongs to the scene's side
-    let scene_x3 = case
-        .scene
-        .sprue_surface_x3_mm
-        .filter(|_| case.scene.sprue_side.is_none_or(|s| s == side));
-    Ok(Surface {
-        side,
-        x3_mm: args.surface_x3.or(scene_x3),
-    })
+    let side = args
+        .sprue_side
+        .as_deref()
+        .map(str::parse::<SprueSide>)
+        .transpose()
+        .map_err(|e| anyhow::anyhow!("--sprue-side: {e}"))?;
+    Ok(case.scene.surface(side, args.surface_x3))
 }
 
 fn labels(args: &CompareArgs) -> Result<Vec<String>> {

@@ -4,8 +4,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::compare::interp_linear;
 use foamfit::compare::{
-    along_flow, read_case, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, Surface,
-    TimeSel, CT2_MM,
+    along_flow, read_case, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel,
+    CT2_MM,
 };
 use foamfit::fsutil::write_atomic;
 use foamfit::plot::{plot_panels, Color, LineStyle, Panel, Series};
@@ -137,16 +137,7 @@ pub fn run(args: ProfileArgs) -> Result<()> {
         if to < args.from {
             bail!("--to {to} is before --from {}", args.from);
         }
-        let side = side_flag.or(data.scene.sprue_side).unwrap_or_default();
-        // the scene's surface x3 belongs to the scene's side
-        let scene_x3 = data
-            .scene
-            .sprue_surface_x3_mm
-            .filter(|_| data.scene.sprue_side.is_none_or(|s| s == side));
-        let surface = Surface {
-            side,
-            x3_mm: args.surface_x3.or(scene_x3),
-        };
+        let surface = data.scene.surface(side_flag, args.surface_x3);
         let prof = along_flow(
             &data.centres_mm,
             &data.a,
