@@ -292,30 +292,17 @@ fn record(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> 
         "local".into(),
         s("Nelder-Mead (argmin 0.10) in the unit-cube coordinates"),
     );
-    opt.insert(
-        "population".into(),
-        Value::Integer(res.settings.population as i64),
-    );
-    opt.insert(
-        "generations".into(),
-        Value::Integer(res.settings.generations as i64),
-    );
-    opt.insert(
-        "nm_starts".into(),
-        Value::Integer(res.settings.nm_starts as i64),
-    );
-    opt.insert(
-        "nm_max_iters".into(),
-        Value::Integer(res.settings.nm_max_iters as i64),
-    );
-    opt.insert(
-        "nm_restarts".into(),
-        Value::Integer(res.settings.nm_restarts as i64),
-    );
-    opt.insert(
-        "realization_nm_iters".into(),
-        Value::Integer(res.settings.realization_nm_iters as i64),
-    );
+    let st = &res.settings;
+    for (key, v) in [
+        ("population", st.population as i64),
+        ("generations", st.generations as i64),
+        ("nm_starts", st.nm_starts as i64),
+        ("nm_max_iters", st.nm_max_iters as i64),
+        ("nm_restarts", st.nm_restarts as i64),
+        ("realization_nm_iters", st.realization_nm_iters as i64),
+    ] {
+        opt.insert(key.into(), Value::Integer(v));
+    }
     let integ = &setup.integrator;
     opt.insert("scheme".into(), s(integ.scheme.name()));
     match integ.scheme {
