@@ -461,6 +461,7 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// Hairer's weighted RMS norm of `err`, scaled by `atol + rtol max(|y|, |y_new|)`.
 fn error_norm(y: &[f64; 6], y_new: &[f64; 6], err: &[f64; 6], rtol: f64, atol: f64) -> f64 {
     let mut s = 0.0;
     for i in 0..6 {
@@ -471,13 +472,9 @@ fn error_norm(y: &[f64; 6], y_new: &[f64; 6], err: &[f64; 6], rtol: f64, atol: f
     (s / 6.0).sqrt()
 }
 
+/// The same weighted RMS norm of `v`, scaled by `y` alone (for the initial step).
 fn norm(v: &[f64; 6], y: &[f64; 6], rtol: f64, atol: f64) -> f64 {
-    let mut s = 0.0;
-    for i in 0..6 {
-        let e = v[i] / (atol + rtol * y[i].abs());
-        s += e * e;
-    }
-    (s / 6.0).sqrt()
+    error_norm(y, y, v, rtol, atol)
 }
 
 fn dopri5(

@@ -80,3 +80,27 @@ pub fn run() -> anyhow::Result<()> {
         Command::Crosscheck(args) => crosscheck::run(args),
     }
 }
+
+/// Parses `N` comma-separated values of a flag (e.g. `--a0 1,0,0,0,0,0`, `--cells 8,10,10`).
+/// Non-finite floats are refused by the callers that need finite values.
+pub(crate) fn parse_list<T: std::str::FromStr, const N: usize>(
+    s: &str,
+    what: &str,
+) -> anyhow::Result<[T; N]> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        anyhow::bail!(
+            "{what}: expected {N} comma-separated values, got {} in '{s}'",
+            parts.len()
+        );
+    }
+    let mut out = Vec::with_capacity(N);
+    for (i, p) in parts.iter().enumerate() {
+        let v = p
+            .parse::<T>()
+            .map_err(|_| anyhow::anyhow!("{what}: '{p}' (item {}) is not a number", i + 1))?;
+        out.push(v);
+    }
+    out.try_into()
+        .map_err(|_| anyhow::anyhow!("{what}: expected {N} values"))
+}

@@ -1,5 +1,6 @@
 //! `foamfit prepare`: write OpenFOAM cases from a params.toml.
 
+use super::parse_list;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 use foamfit::openfoam::case::{
@@ -99,28 +100,6 @@ Example (paper Fig. 8, ARD-RSC with Table 4's parameters):
   foamfit prepare cuboid --params of-cases/params/ard-rsc-table4.toml --out /tmp/cuboid
   foamfit run /tmp/cuboid
   foamfit crosscheck /tmp/cuboid --plot fig8.png";
-
-fn parse_list<T: std::str::FromStr, const N: usize>(s: &str, what: &str) -> Result<[T; N]>
-where
-    T::Err: std::fmt::Display,
-{
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != N {
-        bail!(
-            "{what}: expected {N} comma-separated values, got {} in '{s}'",
-            parts.len()
-        );
-    }
-    let mut out = Vec::with_capacity(N);
-    for p in parts {
-        out.push(
-            p.parse::<T>()
-                .map_err(|e| anyhow::anyhow!("{what}: '{p}': {e}"))?,
-        );
-    }
-    out.try_into()
-        .map_err(|_| anyhow::anyhow!("{what}: expected {N} values"))
-}
 
 pub fn run(args: PrepareArgs) -> Result<()> {
     match args.case {

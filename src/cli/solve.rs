@@ -102,24 +102,13 @@ Example (paper Fig. 7, Folgar-Tucker with C_I from Bay):
   foamfit solve --model ft --ci bay --volume-fraction 0.1 --aspect-ratio 22.16 \\
       --shear-rate 1 --t-end 300 --out ft.csv --plot ft.png";
 
-fn parse_list<const N: usize>(s: &str, what: &str) -> Result<[f64; N]> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != N {
-        bail!(
-            "{what}: expected {N} comma-separated numbers, got {} in '{s}'",
-            parts.len()
-        );
+/// `N` finite numbers of a flag.
+fn parse_finite<const N: usize>(s: &str, what: &str) -> Result<[f64; N]> {
+    let v: [f64; N] = super::parse_list(s, what)?;
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        bail!("{what}: item {} is not finite", i + 1);
     }
-    let mut out = [0.0; N];
-    for (i, p) in parts.iter().enumerate() {
-        out[i] = p
-            .parse::<f64>()
-            .with_context(|| format!("{what}: '{p}' (item {}) is not a number", i + 1))?;
-        if !out[i].is_finite() {
-            bail!("{what}: item {} is not finite", i + 1);
-        }
-    }
-    Ok(out)
+    Ok(v)
 }
 
 /// Everything `solve` needs, after merging the parameters file and the flags.
@@ -192,7 +181,7 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
         bail!("model '{model_name}' needs --kappa (in (0, 1])");
     }
     if let Some(b) = &args.b {
-        model.b = Some(parse_list::<5>(b, "--b")?);
+        model.b = Some(parse_finite::<5>(b, "--b")?);
     }
     if model.b.is_none() && model_name.uses_b() {
         bail!("model '{model_name}' needs --b b1,b2,b3,b4,b5");
@@ -220,7 +209,7 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
             .context("pass --allow-compressible to accept it")?;
     }
     let a0 = if let Some(a) = &args.a0 {
-        SymTensor(parse_list::<6>(a, "--a0")?)
+        SymTensor(parse_finite::<6>(a, "--a0")?)
     } else if let Some(i) = file.as_ref().and_then(|f| f.initial.as_ref()) {
         SymTensor(i.a0)
     } else {
