@@ -126,6 +126,21 @@ impl CtProfile {
     }
 }
 
+impl CtProfile {
+    /// A reference profile made from a simulated column (a finer run's, for mesh or
+    /// time-step convergence): its cell-centre `z`'s and `A11`, `A22`, no scan band.
+    pub fn from_column(col: &Column, source: PathBuf) -> CtProfile {
+        CtProfile {
+            source,
+            z_mm: col.z_mm.clone(),
+            a11: col.a11(),
+            a22: col.a22(),
+            a11_band: None,
+            a22_band: None,
+        }
+    }
+}
+
 const COLS: [&str; 7] = [
     "z", "a11", "a22", "a11_min", "a11_max", "a22_min", "a22_max",
 ];

@@ -664,3 +664,99 @@ fn column_cell_size_comes_from_its_own_row() {
     assert_eq!(col.cell_size_mm, [8.0, 6.0]);
     assert_eq!(col.cells.len(), 3);
 }
+
+/// `--reference-case`: a run against a (finer) run; the slab at t = 0.5 against itself at
+/// t = 1 by hand from the OpenFOAM files, and the decomposed copy (time 1 only) against
+/// the serial: 0.
+#[test]
+fn cli_compare_against_a_reference_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("conv.csv");
+    let prof = dir.path().join("conv-profiles.csv");
+    let o = bin()
+        .arg("compare")
+        .arg("--reference-case")
+        .arg(data("slab"))
+        .args([
+            "--reference-time",
+            "1",
+            "--time",
+            "0.5",
+            "--position",
+            "CT1",
+        ])
+        .arg("--case")
+        .arg(data("slab"))
+        .arg("--out")
+        .arg(&out)
+        .arg("--profiles-out")
+        .arg(&prof)
+        .arg("--plot")
+        .arg(dir.path().join("conv.svg"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let a_half = rows_by_hand(&data("slab").join("0.5/A"), 198);
+    let a_one = rows_by_hand(&data("slab").join("1/A"), 198);
+    let want = |c: usize| {
+        (0..11)
+            .map(|k| (a_half[cell(2, 1, k)][c] - a_one[cell(2, 1, k)][c]).powi(2))
+            .sum::<f64>()
+            / 11.0
+    };
+    let (w11, w22) = (want(0), want(3));
+    assert!(w11 > 1e-4, "t = 0.5 and t = 1 must differ: {w11}");
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 1, "{csv}");
+    for r in &rows {
+        let n = r.len();
+        let (m11, m22): (f64, f64) = (r[n - 3].parse().unwrap(), r[n - 2].parse().unwrap());
+        assert!((m11 - w11).abs() <= 1e-12 * w11, "{m11} vs {w11}");
+        assert!(
+            (m22 - w22).abs() <= 1e-12 * w22.max(1e-30),
+            "{m22} vs {w22}"
+        );
+        assert_eq!(r[7], "cell-centres");
+    }
+    let p = std::fs::read_to_string(&prof).unwrap();
+    assert!(p.starts_with("position,label,z_mm,A11_sim,A22_sim,A11_ref,A22_ref\n"));
+    assert!(dir.path().join("conv-mse.svg").exists());
+
+    // same time: the decomposed copy reproduces the serial reference exactly
+    let o = bin()
+        .arg("compare")
+        .arg("--reference-case")
+        .arg(data("slab"))
+        .args(["--position", "CT1", "--case"])
+        .arg(data("slab-decomposed"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let last = stdout.lines().nth(1).unwrap();
+    let mses: Vec<f64> = last
+        .split_whitespace()
+        .rev()
+        .take(3)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(mses, [0.0; 3], "{stdout}");
+
+    // CT files and a reference case together: refused
+    let o = bin()
+        .arg("compare")
+        .arg(dir.path().join("ct1.csv"))
+        .arg("--reference-case")
+        .arg(data("slab"))
+        .arg("--case")
+        .arg(data("slab"))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+}

@@ -16,8 +16,19 @@ use std::path::{Path, PathBuf};
 pub struct CompareArgs {
     /// CT profile CSV(s): z (mm from the sprue-side surface), A11, A22 and optionally
     /// A11_min, A11_max, A22_min, A22_max. One file per CT position.
-    #[arg(required_unless_present = "synthetic_ct")]
+    #[arg(required_unless_present_any = ["synthetic_ct", "reference_case"])]
     pub ct: Vec<PathBuf>,
+    /// Compare against a (finer) run instead of CT files: the reference profile at each
+    /// --position (default CT1 and CT2) is this case's column, at its cell centres. For
+    /// mesh and time-step convergence (the plate presets' speed/accuracy table).
+    #[arg(long, conflicts_with = "ct")]
+    pub reference_case: Option<PathBuf>,
+    /// Orientation field of --reference-case. [default: the cases' field]
+    #[arg(long, requires = "reference_case")]
+    pub reference_field: Option<String>,
+    /// Time directory of --reference-case: latest or a time value. [default: --time]
+    #[arg(long, requires = "reference_case")]
+    pub reference_time: Option<String>,
     /// OpenFOAM case directory (serial or decomposed); repeat for several models.
     #[arg(long = "case", required = true)]
     pub cases: Vec<PathBuf>,
@@ -90,7 +101,11 @@ Example (paper Figs. 9 and 11):
   foamfit compare data/ct/ct1-synthetic.csv data/ct/ct2-synthetic.csv \\
       --position CT1 --position CT2 \\
       --case runs/ft-bay --label 'FT Bay' --case runs/ard-fit --label 'ARD-RSC fit' \\
-      --out mse.csv --plot profiles.png";
+      --out mse.csv --plot profiles.png
+
+Mesh convergence (a coarse run against a finer one, same field, both at their latest time):
+  foamfit compare --reference-case runs/medium --case runs/coarse --field A_ardRscFitted \\
+      --out conv.csv --profiles-out conv-profiles.csv --plot conv.png";
 
 /// The position of the `k`-th CT file.
 fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
@@ -121,6 +136,57 @@ fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
             path.display()
         ),
     }
+}
+
+/// The reference profiles of `--reference-case`: its column at each `--position`
+/// (default CT1, CT2), of `--reference-field` or the cases' common field.
+fn reference_profiles(
+    args: &CompareArgs,
+    reference: &Path,
+    time: TimeSel,
+    unit: MeshUnit,
+) -> Result<Vec<(CtProfile, Position)>> {
+    let field = match &args.reference_field {
+        Some(f) => f.clone(),
+        None => {
+            let fields = fields(args)?;
+            match fields.split_first() {
+                Some((first, rest)) if rest.iter().all(|f| f == first) => first.clone(),
+                _ => bail!(
+                    "--reference-case with cases of different --field: give --reference-field, \
+                     or compare one field at a time"
+                ),
+            }
+        }
+    };
+    let time = match &args.reference_time {
+        Some(t) => t
+            .parse::<TimeSel>()
+            .map_err(|e| anyhow::anyhow!("--reference-time: {e}"))?,
+        None => time,
+    };
+    let positions: Vec<Position> = if args.positions.is_empty() {
+        vec![Position::Ct1, Position::Ct2]
+    } else {
+        args.positions
+            .iter()
+            .map(|s| {
+                s.parse::<Position>()
+                    .map_err(|e| anyhow::anyhow!("--position: {e}"))
+            })
+            .collect::<Result<_>>()?
+    };
+    let data = read_case(reference, &field, time, unit, !args.no_postprocess)
+        .with_context(|| format!("reference case {} field {field}", reference.display()))?;
+    let mut out = Vec::new();
+    for pos in positions {
+        let at = pos.resolve(&data.scene);
+        let col = extract_column(&data.centres_mm, &data.a, at, surface_for(args, &data)?)
+            .with_context(|| format!("reference case {}", reference.display()))?;
+        warn_unfilled(&data, &col, &pos.name());
+        out.push((CtProfile::from_column(&col, data.case.clone()), pos));
+    }
+    Ok(out)
 }
 
 fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
@@ -206,12 +272,18 @@ pub fn run(args: CompareArgs) -> Result<()> {
     if let Some(out) = &args.synthetic_ct {
         return make_synthetic(&args, out, time, unit);
     }
-    let mut cts: Vec<(CtProfile, Position)> = Vec::new();
-    for (k, p) in args.ct.iter().enumerate() {
-        let pos = position_of(&args, k, p)?;
-        let ct = read_ct_csv(p)?;
-        cts.push((ct, pos));
-    }
+    let cts = match &args.reference_case {
+        Some(reference) => reference_profiles(&args, reference, time, unit)?,
+        None => {
+            let mut cts: Vec<(CtProfile, Position)> = Vec::new();
+            for (k, p) in args.ct.iter().enumerate() {
+                let pos = position_of(&args, k, p)?;
+                let ct = read_ct_csv(p)?;
+                cts.push((ct, pos));
+            }
+            cts
+        }
+    };
     let mut cases = Vec::new();
     for (c, field) in args.cases.iter().zip(fields(&args)?) {
         let data = read_case(c, &field, time, unit, !args.no_postprocess)
@@ -242,8 +314,11 @@ pub fn run(args: CompareArgs) -> Result<()> {
         eprintln!("  wrote {}", out.display());
     }
     if let Some(out) = &args.profiles_out {
-        write_atomic(out, profiles_csv(&rows, &cts).as_bytes())
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        write_atomic(
+            out,
+            profiles_csv(&rows, &cts, args.reference_case.is_some()).as_bytes(),
+        )
+        .with_context(|| format!("cannot write {}", out.display()))?;
         eprintln!("  wrote {}", out.display());
     }
     let bar = args.bar_plot.clone().or_else(|| {
@@ -259,12 +334,16 @@ pub fn run(args: CompareArgs) -> Result<()> {
             p.with_file_name(format!("{stem}-mse.{ext}"))
         })
     });
+    let reference = match &args.reference_case {
+        Some(r) => format!("reference {}", r.display()),
+        None => "CT".to_string(),
+    };
     if let Some(plot) = &args.plot {
-        plot_profiles(plot, &rows, &cts, &labels)?;
+        plot_profiles(plot, &rows, &cts, &labels, &reference)?;
         eprintln!("  wrote {}", plot.display());
     }
     if let Some(bar) = &bar {
-        plot_bars(bar, &rows, &cts, &labels)?;
+        plot_bars(bar, &rows, &cts, &labels, &reference)?;
         eprintln!("  wrote {}", bar.display());
     }
     Ok(())
@@ -359,8 +438,12 @@ fn mse_csv(rows: &[Row]) -> String {
     s
 }
 
-fn profiles_csv(rows: &[Row], cts: &[(CtProfile, Position)]) -> String {
-    let mut s = String::from("position,label,z_mm,A11_sim,A22_sim,A11_ct,A22_ct\n");
+fn profiles_csv(rows: &[Row], cts: &[(CtProfile, Position)], reference: bool) -> String {
+    let mut s = String::from(if reference {
+        "position,label,z_mm,A11_sim,A22_sim,A11_ref,A22_ref\n"
+    } else {
+        "position,label,z_mm,A11_sim,A22_sim,A11_ct,A22_ct\n"
+    });
     for r in rows {
         let Some((ct, _)) = cts.iter().find(|(_, p)| p.name() == r.position) else {
             continue;
@@ -387,6 +470,7 @@ fn plot_profiles(
     rows: &[Row],
     cts: &[(CtProfile, Position)],
     labels: &[String],
+    reference: &str,
 ) -> Result<()> {
     let mut panels = Vec::new();
     for (ct, pos) in cts {
@@ -437,8 +521,12 @@ fn plot_profiles(
             );
         }
         p.series.push(
-            Series::new("CT A11, A22", ct.z_mm.clone(), ct.a11.clone())
-                .with_style(LineStyle::Markers),
+            Series::new(
+                format!("{reference} A11, A22"),
+                ct.z_mm.clone(),
+                ct.a11.clone(),
+            )
+            .with_style(LineStyle::Markers),
         );
         p.series
             .push(Series::new("", ct.z_mm.clone(), ct.a22.clone()).with_style(LineStyle::Markers));
@@ -459,6 +547,7 @@ fn plot_bars(
     rows: &[Row],
     cts: &[(CtProfile, Position)],
     labels: &[String],
+    reference: &str,
 ) -> Result<()> {
     let mut categories = Vec::new();
     for (_, pos) in cts {
@@ -489,7 +578,7 @@ fn plot_bars(
         .collect();
     bar_chart(
         path,
-        "Mean squared error against CT",
+        &format!("Mean squared error against {reference}"),
         &categories,
         &groups,
         "MSE",
