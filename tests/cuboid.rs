@@ -9,6 +9,9 @@
 //! and always run. `FOAMFIT_PLUGIN_DIR` overrides the plugin folder (default
 //! `<repo>/build/of-plugin`), for the tests as for `foamfit prepare`.
 
+mod common;
+
+use common::{openfoam_ready, plugin_dir, repo, OPENFOAM_DIR};
 use foamfit::openfoam::{read_field, read_vector_field};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -16,72 +19,10 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 const PARAMS: &str = "of-cases/params/ard-rsc-table4.toml";
-const OPENFOAM_DIR: &str = "/usr/share/openfoam";
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn params() -> &'static Path {
     static P: OnceLock<PathBuf> = OnceLock::new();
     P.get_or_init(|| repo().join(PARAMS))
-}
-
-fn in_ci() -> bool {
-    std::env::var("CI")
-        .map(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
-        .unwrap_or(false)
-}
-
-fn plugin_dir() -> PathBuf {
-    std::env::var_os("FOAMFIT_PLUGIN_DIR")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("build/of-plugin"))
-}
-
-/// Whether OpenFOAM and the plugin are there; panics in CI when not, prints why locally.
-fn openfoam_ready(test: &str) -> bool {
-    static READY: OnceLock<Result<(), String>> = OnceLock::new();
-    let r = READY.get_or_init(|| {
-        let wm = std::env::var_os("WM_PROJECT_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from(OPENFOAM_DIR));
-        if !wm.join("etc/controlDict").is_file() {
-            return Err(format!(
-                "OpenFOAM v1912 not installed ({}/etc/controlDict missing; scripts/install-openfoam.sh)",
-                wm.display()
-            ));
-        }
-        let ok = Command::new("pimpleFoam")
-            .arg("-help")
-            .env("WM_PROJECT_DIR", &wm)
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if !ok {
-            return Err("pimpleFoam is not on PATH or does not start".into());
-        }
-        let lib = plugin_dir().join("lib/libfoamfitFiber.so");
-        if !lib.is_file() {
-            return Err(format!(
-                "the plugin {} is missing (scripts/build-plugin.sh)",
-                lib.display()
-            ));
-        }
-        Ok(())
-    });
-    match r {
-        Ok(()) => true,
-        Err(why) => {
-            assert!(
-                !in_ci(),
-                "CI: {why}; the OpenFOAM cuboid tests must not be skipped in CI"
-            );
-            eprintln!("skipping {test}: {why}");
-            false
-        }
-    }
 }
 
 fn foamfit(args: &[&str]) -> Output {
@@ -179,7 +120,7 @@ fn prepare_with_plugin(plugin: &Path, out: &Path, extra: &[&str]) -> Output {
 
 #[test]
 fn prepare_run_crosscheck_passes() {
-    if !openfoam_ready("prepare_run_crosscheck_passes") {
+    if !openfoam_ready("OpenFOAM cuboid", "prepare_run_crosscheck_passes") {
         return;
     }
     let case = serial_case();
@@ -230,7 +171,7 @@ fn prepare_run_crosscheck_passes() {
 
 #[test]
 fn newtonian_and_binary_cross_check() {
-    if !openfoam_ready("newtonian_and_binary_cross_check") {
+    if !openfoam_ready("OpenFOAM cuboid", "newtonian_and_binary_cross_check") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
@@ -267,7 +208,7 @@ fn newtonian_and_binary_cross_check() {
 
 #[test]
 fn parallel_equals_serial() {
-    if !openfoam_ready("parallel_equals_serial") {
+    if !openfoam_ready("OpenFOAM cuboid", "parallel_equals_serial") {
         return;
     }
     let serial = serial_case();
@@ -307,7 +248,10 @@ fn parallel_equals_serial() {
 
 #[test]
 fn crosscheck_fails_on_a_perturbed_parameter() {
-    if !openfoam_ready("crosscheck_fails_on_a_perturbed_parameter") {
+    if !openfoam_ready(
+        "OpenFOAM cuboid",
+        "crosscheck_fails_on_a_perturbed_parameter",
+    ) {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
@@ -336,7 +280,7 @@ fn crosscheck_fails_on_a_perturbed_parameter() {
 
 #[test]
 fn run_fails_when_the_plugin_does_not_load() {
-    if !openfoam_ready("run_fails_when_the_plugin_does_not_load") {
+    if !openfoam_ready("OpenFOAM cuboid", "run_fails_when_the_plugin_does_not_load") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
@@ -387,7 +331,10 @@ fn run_fails_when_the_plugin_does_not_load() {
 
 #[test]
 fn dictionaries_are_read_by_foam_dictionary() {
-    if !openfoam_ready("dictionaries_are_read_by_foam_dictionary") {
+    if !openfoam_ready(
+        "OpenFOAM cuboid",
+        "dictionaries_are_read_by_foam_dictionary",
+    ) {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();

@@ -1,17 +1,16 @@
 //! The plate scene (paper Sect. 3.3.2): mesh, case and a short real OpenFOAM run.
 //!
 //! Tests that need OpenFOAM or the plugin skip (with a message) when they are missing,
-//! except with `CI=true`, where a missing OpenFOAM or plugin is a failure.
+//! except with `CI=true` (or `1`/`yes`), where a missing OpenFOAM or plugin is a failure.
 
+mod common;
+
+use common::in_ci;
 use foamfit::openfoam::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn in_ci() -> bool {
-    std::env::var("CI").map(|v| v == "true").unwrap_or(false)
-}
 
 fn have_openfoam() -> bool {
     let ok = Path::new("/usr/bin/blockMesh").is_file() && Path::new("/usr/share/openfoam").is_dir();

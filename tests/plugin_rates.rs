@@ -18,6 +18,9 @@
 //!
 //! `FOAMFIT_PLUGIN_DIR` overrides the plugin folder (default `<repo>/build/of-plugin`).
 
+mod common;
+
+use common::{openfoam_dir, plugin_utility};
 use foamfit::closure::{Closure, Ibof5};
 use foamfit::kinematics::VelocityGradient;
 use foamfit::model::{shape_factor, ArdRsc, FolgarTucker, OrientationModel, Rsc};
@@ -25,89 +28,14 @@ use foamfit::tensor::SymTensor;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-use std::sync::OnceLock;
 
 /// Relative tolerance, against the largest component of the Rust result.
 const REL_TOL: f64 = 1e-10;
 
 /// Number of random orientation states.
 const N_RANDOM: usize = 200;
-
-const OPENFOAM_DIR: &str = "/usr/share/openfoam";
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn in_ci() -> bool {
-    std::env::var("CI")
-        .map(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
-        .unwrap_or(false)
-}
-
-fn openfoam_dir() -> PathBuf {
-    std::env::var_os("WM_PROJECT_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(OPENFOAM_DIR))
-}
-
-fn openfoam_installed() -> bool {
-    Path::new("/usr/lib/libOpenFOAM.so").exists() && openfoam_dir().join("etc/controlDict").exists()
-}
-
-fn plugin_dir() -> PathBuf {
-    std::env::var_os("FOAMFIT_PLUGIN_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("build/of-plugin"))
-}
-
-/// The utility, or `None` (with a printed reason) when the test is to be skipped.
-fn utility() -> Option<PathBuf> {
-    static UTILITY: OnceLock<Option<PathBuf>> = OnceLock::new();
-    UTILITY
-        .get_or_init(|| {
-            let exe = plugin_dir().join("bin/foamfitFiberRates");
-            if in_ci() {
-                assert!(
-                    exe.is_file(),
-                    "CI: the plugin utility {} is missing; run scripts/build-plugin.sh before \
-                     cargo test (the plugin cross-check must not be skipped in CI)",
-                    exe.display()
-                );
-                return Some(exe);
-            }
-            if !openfoam_installed() {
-                println!(
-                    "plugin_rates: SKIPPED: OpenFOAM v1912 is not installed (no \
-                     /usr/lib/libOpenFOAM.so or {}/etc/controlDict); run \
-                     scripts/install-openfoam.sh and scripts/build-plugin.sh to enable",
-                    openfoam_dir().display()
-                );
-                return None;
-            }
-            let script = repo().join("scripts/build-plugin.sh");
-            let out = Command::new("bash")
-                .arg(&script)
-                .output()
-                .unwrap_or_else(|e| panic!("cannot run {}: {e}", script.display()));
-            assert!(
-                out.status.success(),
-                "scripts/build-plugin.sh failed ({}):\n{}{}",
-                out.status,
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
-            assert!(
-                exe.is_file(),
-                "{} missing after build-plugin.sh",
-                exe.display()
-            );
-            Some(exe)
-        })
-        .clone()
-}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Model {
@@ -382,7 +310,7 @@ impl Stats {
 
 #[test]
 fn plugin_closure_and_rates_match_rust() {
-    let Some(exe) = utility() else {
+    let Some(exe) = plugin_utility("plugin cross-check", "foamfitFiberRates") else {
         return;
     };
     let pts = points();
@@ -439,7 +367,7 @@ fn plugin_closure_and_rates_match_rust() {
 
 #[test]
 fn plugin_utility_rejects_malformed_input() {
-    let Some(exe) = utility() else {
+    let Some(exe) = plugin_utility("plugin cross-check", "foamfitFiberRates") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -20,6 +20,9 @@
 //! a message. `FOAMFIT_PLUGIN_DIR` overrides the plugin folder (default
 //! `<repo>/build/of-plugin`).
 
+mod common;
+
+use common::{openfoam_ready, plugin_library, repo};
 use foamfit::closure::ClosureKind;
 use foamfit::integrate::{IntegratorOptions, Scheme};
 use foamfit::openfoam::case::{write_cuboid, CuboidSpec, ParamsSource, Viscosity};
@@ -27,83 +30,15 @@ use foamfit::openfoam::crosscheck::{crosscheck, max_diff, ComponentMax, Crossche
 use foamfit::openfoam::run::{run_case, RunOptions};
 use foamfit::simulation::OrientationProblem;
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
+use std::path::Path;
 
 const PARAMS: &str = "of-cases/params/ard-rsc-table4.toml";
-const OPENFOAM_DIR: &str = "/usr/share/openfoam";
 
 /// The sub-step strain of the test.
 const STRAIN: f64 = 0.05;
 
 /// End time of the cases, s.
 const END_TIME: f64 = 10.0;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn in_ci() -> bool {
-    std::env::var("CI")
-        .map(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
-        .unwrap_or(false)
-}
-
-fn plugin_dir() -> PathBuf {
-    std::env::var_os("FOAMFIT_PLUGIN_DIR")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("build/of-plugin"))
-}
-
-fn plugin_library() -> PathBuf {
-    fs::canonicalize(plugin_dir().join("lib/libfoamfitFiber.so")).expect("plugin library")
-}
-
-/// Whether OpenFOAM and the plugin are there; panics in CI when not, prints why locally.
-fn openfoam_ready(test: &str) -> bool {
-    static READY: OnceLock<Result<(), String>> = OnceLock::new();
-    let r = READY.get_or_init(|| {
-        let wm = std::env::var_os("WM_PROJECT_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from(OPENFOAM_DIR));
-        if !wm.join("etc/controlDict").is_file() {
-            return Err(format!(
-                "OpenFOAM v1912 not installed ({}/etc/controlDict missing; scripts/install-openfoam.sh)",
-                wm.display()
-            ));
-        }
-        let ok = Command::new("pimpleFoam")
-            .arg("-help")
-            .env("WM_PROJECT_DIR", &wm)
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if !ok {
-            return Err("pimpleFoam is not on PATH or does not start".into());
-        }
-        let lib = plugin_dir().join("lib/libfoamfitFiber.so");
-        if !lib.is_file() {
-            return Err(format!(
-                "the plugin {} is missing (scripts/build-plugin.sh)",
-                lib.display()
-            ));
-        }
-        Ok(())
-    });
-    match r {
-        Ok(()) => true,
-        Err(why) => {
-            assert!(
-                !in_ci(),
-                "CI: {why}; the OpenFOAM sub-stepping tests must not be skipped in CI"
-            );
-            eprintln!("skipping {test}: {why}");
-            false
-        }
-    }
-}
 
 /// Writes the cuboid at `dt` into `dir`, with `extra` lines added to the
 /// `fiberOrientation` entry of `controlDict` (after `projection`).
@@ -240,7 +175,7 @@ fn check_dt(dt: f64, n_expected: usize) {
 
 #[test]
 fn substepping_at_g_dt_half() {
-    if !openfoam_ready("substepping_at_g_dt_half") {
+    if !openfoam_ready("OpenFOAM sub-stepping", "substepping_at_g_dt_half") {
         return;
     }
     check_dt(0.5, 10);
@@ -248,7 +183,7 @@ fn substepping_at_g_dt_half() {
 
 #[test]
 fn substepping_at_g_dt_one() {
-    if !openfoam_ready("substepping_at_g_dt_one") {
+    if !openfoam_ready("OpenFOAM sub-stepping", "substepping_at_g_dt_one") {
         return;
     }
     check_dt(1.0, 20);
@@ -256,7 +191,10 @@ fn substepping_at_g_dt_one() {
 
 #[test]
 fn zero_is_off_and_negative_is_refused() {
-    if !openfoam_ready("zero_is_off_and_negative_is_refused") {
+    if !openfoam_ready(
+        "OpenFOAM sub-stepping",
+        "zero_is_off_and_negative_is_refused",
+    ) {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();

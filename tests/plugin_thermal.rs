@@ -21,88 +21,14 @@
 //! a message. `FOAMFIT_PLUGIN_DIR` overrides the plugin folder (default
 //! `<repo>/build/of-plugin`).
 
+mod common;
+
+use common::{openfoam_dir, openfoam_ready, plugin_dir};
 use foamfit::openfoam::{read_scalar_field, read_tensor_field, read_vector_field};
 use foamfit::thermoset::{CastroMacosko, KamalSourour};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
-
-const OPENFOAM_DIR: &str = "/usr/share/openfoam";
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn in_ci() -> bool {
-    std::env::var("CI")
-        .map(|v| matches!(v.to_ascii_lowercase().as_str(), "true" | "1" | "yes"))
-        .unwrap_or(false)
-}
-
-fn openfoam_dir() -> PathBuf {
-    std::env::var_os("WM_PROJECT_DIR")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(OPENFOAM_DIR))
-}
-
-fn plugin_dir() -> PathBuf {
-    std::env::var_os("FOAMFIT_PLUGIN_DIR")
-        .filter(|v| !v.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("build/of-plugin"))
-}
-
-/// Whether OpenFOAM and the (freshly built) plugin are there; panics in CI when not,
-/// prints why locally.
-fn openfoam_ready(test: &str) -> bool {
-    static READY: OnceLock<Result<(), String>> = OnceLock::new();
-    let r = READY.get_or_init(|| {
-        let lib = plugin_dir().join("lib/libfoamfitFiber.so");
-        if in_ci() {
-            assert!(
-                lib.is_file(),
-                "CI: the plugin {} is missing; run scripts/build-plugin.sh before cargo test \
-                 (the thermal plugin tests must not be skipped in CI)",
-                lib.display()
-            );
-        } else {
-            if !(Path::new("/usr/lib/libOpenFOAM.so").exists()
-                && openfoam_dir().join("etc/controlDict").is_file())
-            {
-                return Err(format!(
-                    "OpenFOAM v1912 is not installed (no /usr/lib/libOpenFOAM.so or \
-                     {}/etc/controlDict); scripts/install-openfoam.sh and \
-                     scripts/build-plugin.sh enable these tests",
-                    openfoam_dir().display()
-                ));
-            }
-            let script = repo().join("scripts/build-plugin.sh");
-            let out = Command::new("bash")
-                .arg(&script)
-                .output()
-                .unwrap_or_else(|e| panic!("cannot run {}: {e}", script.display()));
-            assert!(
-                out.status.success(),
-                "scripts/build-plugin.sh failed ({}):\n{}{}",
-                out.status,
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        assert!(lib.is_file(), "{} missing", lib.display());
-        Ok(())
-    });
-    match r {
-        Ok(()) => true,
-        Err(why) => {
-            assert!(!in_ci(), "CI: {why}");
-            eprintln!("skipping {test}: {why}");
-            false
-        }
-    }
-}
 
 // ---------------------------------------------------------------------------------------
 // Case writing and running
@@ -448,7 +374,7 @@ fn max_errors(of: &[Vec<(f64, f64)>], reference: &[(f64, f64)], cells: &[usize])
 
 #[test]
 fn adiabatic_box_follows_the_cure_ode() {
-    if !openfoam_ready("adiabatic_box_follows_the_cure_ode") {
+    if !openfoam_ready("thermal plugin", "adiabatic_box_follows_the_cure_ode") {
         return;
     }
     let k = box_kinetics();
@@ -607,7 +533,7 @@ fn setup_vof_box(dir: &Path, dt: f64, melt: &str, viscosity: &str) {
 
 #[test]
 fn vof_box_cures_only_the_melt() {
-    if !openfoam_ready("vof_box_cures_only_the_melt") {
+    if !openfoam_ready("thermal plugin", "vof_box_cures_only_the_melt") {
         return;
     }
     let k = box_kinetics();
@@ -742,7 +668,10 @@ fn castro_macosko() -> CastroMacosko {
 
 #[test]
 fn castro_macosko_matches_the_rust_model_cellwise() {
-    if !openfoam_ready("castro_macosko_matches_the_rust_model_cellwise") {
+    if !openfoam_ready(
+        "thermal plugin",
+        "castro_macosko_matches_the_rust_model_cellwise",
+    ) {
         return;
     }
     let m = castro_macosko();
@@ -942,7 +871,10 @@ fn max_diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
 
 #[test]
 fn anisotropic_viscosity_nu_field_equals_the_constant() {
-    if !openfoam_ready("anisotropic_viscosity_nu_field_equals_the_constant") {
+    if !openfoam_ready(
+        "thermal plugin",
+        "anisotropic_viscosity_nu_field_equals_the_constant",
+    ) {
         return;
     }
     // Matrix nu 0.5 m2/s; the implicit viscosity 8 = 16 x 0.5 (above eta11 = 6.1, the
@@ -1109,7 +1041,7 @@ fn heated_couette(
 
 #[test]
 fn viscous_heating_matches_tau_d() {
-    if !openfoam_ready("viscous_heating_matches_tau_d") {
+    if !openfoam_ready("thermal plugin", "viscous_heating_matches_tau_d") {
         return;
     }
     use foamfit::closure::{Closure, Ibof5};
@@ -1168,7 +1100,7 @@ fn viscous_heating_matches_tau_d() {
 
 #[test]
 fn bad_values_stop_the_run_naming_the_cell() {
-    if !openfoam_ready("bad_values_stop_the_run_naming_the_cell") {
+    if !openfoam_ready("thermal plugin", "bad_values_stop_the_run_naming_the_cell") {
         return;
     }
     // A temperature in the wrong unit (Celsius, below 0): refused before exp(-E/(R T))
@@ -1225,7 +1157,7 @@ fn bad_values_stop_the_run_naming_the_cell() {
 
 #[test]
 fn interfoam_with_all_three_parts() {
-    if !openfoam_ready("interfoam_with_all_three_parts") {
+    if !openfoam_ready("thermal plugin", "interfoam_with_all_three_parts") {
         return;
     }
     // The VOF box at rest with castroMacosko in the melt's phase dictionary (its rho taken
@@ -1342,7 +1274,7 @@ fn solve_dense(mut m: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
 
 #[test]
 fn conduction_with_mixture_properties() {
-    if !openfoam_ready("conduction_with_mixture_properties") {
+    if !openfoam_ready("thermal plugin", "conduction_with_mixture_properties") {
         return;
     }
     // The VOF box at rest without cure, with conduction: melt and air cells of
@@ -1442,7 +1374,7 @@ fn conduction_with_mixture_properties() {
 
 #[test]
 fn upwind_transport_in_a_channel() {
-    if !openfoam_ready("upwind_transport_in_a_channel") {
+    if !openfoam_ready("thermal plugin", "upwind_transport_in_a_channel") {
         return;
     }
     // 1-D channel (8 cells along x, y and z empty), uniform u = 1 cm/s, T and cure fixed
