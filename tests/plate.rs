@@ -188,3 +188,107 @@ fn coarse_plate_fills_and_stays_physical() {
         "T {t_hi} above mould + margin {margin} K"
     );
 }
+
+/// `foamDictionary -entry <entry> -value <file>` (OpenFOAM's own reader), or None when
+/// the entry is not there.
+fn foam_entry(file: &Path, entry: &str) -> Option<String> {
+    let out = Command::new("foamDictionary")
+        .args(["-entry", entry, "-value"])
+        .arg(file)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .expect("run foamDictionary");
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+fn foam_number(file: &Path, entry: &str) -> f64 {
+    let v = foam_entry(file, entry).unwrap_or_else(|| panic!("{}: no {entry}", file.display()));
+    v.parse()
+        .unwrap_or_else(|_| panic!("{}: {entry} = {v:?} is not a number", file.display()))
+}
+
+/// foamDictionary -value prints 6 significant digits.
+const FOAM_DIGITS: f64 = 1e-5;
+
+/// The four physics switches (--isothermal, --newtonian and their combinations) write
+/// the dictionaries they promise, as OpenFOAM's foamDictionary reads them.
+#[test]
+fn physics_switches_write_matching_dictionaries() {
+    if !have_openfoam() {
+        return;
+    }
+    let Some(lib) = plugin() else { return };
+    for (anisotropic, thermal) in [(true, true), (false, true), (true, false), (false, false)] {
+        let what = format!("anisotropic {anisotropic}, thermal {thermal}");
+        let dir = tempfile::tempdir().unwrap();
+        let mut c = case(Resolution::Coarse, 1.0, Some(lib.clone()));
+        c.anisotropic = anisotropic;
+        if !thermal {
+            c.thermal = None;
+        }
+        let rec = write_plate_case(&c, dir.path(), false).unwrap();
+        assert_eq!(rec.thermal, thermal, "{what}");
+        assert_eq!(rec.anisotropic, anisotropic, "{what}");
+        let k = rec.implicit_factor;
+        if anisotropic {
+            assert!(k > 1.0 && k.is_finite(), "{what}: implicit factor {k}");
+        } else {
+            assert_eq!(k, 1.0, "{what}");
+        }
+        assert!((rec.nu_implicit - k * rec.nu_matrix).abs() <= 1e-12 * rec.nu_implicit);
+
+        let tp = dir.path().join("constant/transportProperties");
+        let fv = dir.path().join("constant/fvOptions");
+        let cd = dir.path().join("system/controlDict");
+        let model = foam_entry(&tp, "melt/transportModel").unwrap();
+        assert!(
+            foam_entry(&cd, "functions/fiberOrientation1/type").as_deref()
+                == Some("fiberOrientation"),
+            "{what}"
+        );
+        let energy = foam_entry(&cd, "functions/thermosetEnergy1/type");
+        let fiber_visc = foam_entry(&fv, "fiberViscosity/type");
+        assert_eq!(
+            fiber_visc.as_deref(),
+            anisotropic.then_some("anisotropicViscosity"),
+            "{what}"
+        );
+        assert_eq!(dir.path().join("0/T").is_file(), thermal, "{what}");
+        assert_eq!(dir.path().join("0/cure").is_file(), thermal, "{what}");
+        let coeffs = "fiberViscosity/anisotropicViscosityCoeffs";
+        if thermal {
+            assert_eq!(model, "castroMacosko", "{what}");
+            assert_eq!(energy.as_deref(), Some("thermosetEnergy"), "{what}");
+            let cm = foam_number(&tp, "melt/castroMacoskoCoeffs/implicitFactor");
+            let en = foam_number(&cd, "functions/thermosetEnergy1/implicitFactor");
+            assert!(
+                (cm - k).abs() <= FOAM_DIGITS * k && (en - k).abs() <= FOAM_DIGITS * k,
+                "{what}"
+            );
+            if anisotropic {
+                assert_eq!(
+                    foam_entry(&fv, &format!("{coeffs}/nuField")).as_deref(),
+                    Some("nuMatrix")
+                );
+                let fk = foam_number(&fv, &format!("{coeffs}/implicitFactor"));
+                assert!((fk - k).abs() <= FOAM_DIGITS * k, "{what}");
+            }
+        } else {
+            assert_eq!(model, "Newtonian", "{what}");
+            assert_eq!(energy, None, "{what}");
+            let nu = foam_number(&tp, "melt/nu");
+            assert!(
+                (nu - rec.nu_implicit).abs() <= FOAM_DIGITS * nu,
+                "{what}: nu {nu}"
+            );
+            if anisotropic {
+                let nm = foam_number(&fv, &format!("{coeffs}/nu"));
+                let ni = foam_number(&fv, &format!("{coeffs}/nuImplicit"));
+                assert!((nm - rec.nu_matrix).abs() <= FOAM_DIGITS * nm, "{what}");
+                assert!((ni - rec.nu_implicit).abs() <= FOAM_DIGITS * ni, "{what}");
+            }
+        }
+    }
+}

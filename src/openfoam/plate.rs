@@ -423,9 +423,18 @@ pub struct PlateRecord {
     pub model: String,
     pub params_source: String,
     pub anisotropic: bool,
-    /// kinematic viscosities in m2/s
+    /// Non-isothermal, curing run (energy, Kamal-Sourour, Castro-Macosko melt viscosity).
+    #[serde(default)]
+    pub thermal: bool,
+    /// Kinematic matrix viscosity in m2/s: the melt's constant one when isothermal; with
+    /// `thermal`, the material's reference value only (the run's is Castro-Macosko's).
     pub nu_matrix: f64,
+    /// Kinematic viscosity the solver treats implicitly, m2/s (isothermal runs).
     pub nu_implicit: f64,
+    /// `nu_implicit / nu_matrix`: with `thermal`, the solver's viscosity is this factor x
+    /// the cellwise Castro-Macosko `nuMatrix` (largest effective viscosity of eqs. 9-11).
+    #[serde(default)]
+    pub implicit_factor: f64,
     pub density: f64,
     /// Passive orientation fields (name, model) besides the coupled `A`.
     #[serde(default)]
@@ -1218,8 +1227,10 @@ pub fn write_plate_case(
         model: spec.kind.name().into(),
         params_source: case.params_source.clone(),
         anisotropic: case.anisotropic,
+        thermal: case.thermal.is_some(),
         nu_matrix: nu_m,
         nu_implicit: nu_impl,
+        implicit_factor,
         density: rho,
         passive_fields: passive_specs
             .iter()
