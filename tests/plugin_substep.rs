@@ -146,6 +146,13 @@ fn check_dt(dt: f64, n_expected: usize) {
         err_plain / err_sub
     );
     assert!(err_sub < 1e-4, "dt {dt}: sub-stepped error {err_sub}");
+    // What `foamfit crosscheck` holds each case to: Euler without, dopri5 with the entry.
+    assert!(!plain.object.substeps() && sub.object.substeps());
+    assert_eq!(
+        plain.checked_diff(),
+        (euler_diff, "foamfit Euler at deltaT")
+    );
+    assert_eq!(sub.checked_diff(), (err_sub, "dopri5 reference"));
     assert!(
         err_sub * 100.0 <= err_plain,
         "dt {dt}: sub-stepped error {err_sub} not 100 x below the Euler error {err_plain}"

@@ -18,7 +18,8 @@ pub struct CrosscheckArgs {
     /// Case directory, after `foamfit run`.
     pub dir: PathBuf,
     /// Largest allowed max |dA| (any component, any write time) between OpenFOAM's centre
-    /// cell and foamfit's explicit Euler at the same dt.
+    /// cell and foamfit's explicit Euler at the same dt (with the function object's
+    /// maxStrainPerSubstep: the dopri5 reference).
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     pub tol: f64,
     /// Plot (.png or .svg) of A11, A12, A22, A33 like the paper's Fig. 8.
@@ -135,17 +136,20 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
             }
         }
     }
-    let m = c.max_abs_diff();
+    let (m, against) = c.checked_diff();
     if let Some(msg) = against_failed {
         bail!("{msg}");
     }
     if m.is_nan() || m > args.tol {
         bail!(
-            "max |dA| = {m:.3e} between OpenFOAM and foamfit exceeds --tol {:e}",
+            "max |dA| = {m:.3e} between OpenFOAM and the {against} exceeds --tol {:e}",
             args.tol
         );
     }
-    eprintln!("  max |dA| = {m:.3e} <= tol {:e}: OK", args.tol);
+    eprintln!(
+        "  max |dA| to the {against} = {m:.3e} <= tol {:e}: OK",
+        args.tol
+    );
     Ok(())
 }
 
@@ -228,6 +232,14 @@ fn report(c: &Crosscheck, visc: &str) {
             "  warning: controlDict differs from foamfitParams.toml: {}; controlDict values used",
             d.join(", ")
         ),
+    }
+    if c.object.substeps() {
+        eprintln!(
+            "  note: maxStrainPerSubstep {} -- the plugin sub-steps the source with RK4, so it \
+             differs from foamfit's Euler at deltaT by Euler's error; the check is against the \
+             dopri5 reference",
+            c.object.max_strain_per_substep
+        );
     }
     let diff = c.diff();
     let (of_ref, eu_ref) = c.reference_diff();

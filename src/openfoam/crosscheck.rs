@@ -54,6 +54,16 @@ pub struct FiberObject {
     /// `b` as written (five numbers expected).
     pub b: Option<Vec<f64>>,
     pub projection: bool,
+    /// `maxStrainPerSubstep` (per-cell RK4 sub-steps of the source; 0 or absent: off).
+    pub max_strain_per_substep: f64,
+}
+
+impl FiberObject {
+    /// Whether the plugin sub-steps the source (then it does not take the paper's one
+    /// Euler step per `deltaT`, and the checked reference is Dormand-Prince).
+    pub fn substeps(&self) -> bool {
+        self.max_strain_per_substep > 0.0
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -132,6 +142,7 @@ pub fn read_fiber_objects(case: &Path) -> Result<Vec<FiberObject>, FoamError> {
             kappa: d.get_f64("kappa"),
             b: numbers(d, "b"),
             projection: switch(d, "projection").unwrap_or(false),
+            max_strain_per_substep: d.get_f64("maxStrainPerSubstep").unwrap_or(0.0),
         });
     }
     Ok(out)
@@ -354,13 +365,19 @@ impl Crosscheck {
 
     /// The largest component of [`Crosscheck::diff`] (NaN if any is NaN).
     pub fn max_abs_diff(&self) -> f64 {
-        self.diff().iter().map(|d| d.0).fold(0.0, |m: f64, d| {
-            if d.is_nan() || m.is_nan() {
-                f64::NAN
-            } else {
-                m.max(d)
-            }
-        })
+        largest(&self.diff())
+    }
+
+    /// What the check holds OpenFOAM to: foamfit's Euler at the same `deltaT` (the
+    /// plugin's own scheme), or with `maxStrainPerSubstep` the Dormand-Prince reference
+    /// (the plugin's RK4 sub-steps are not Euler's). Returns the largest component and
+    /// the reference's name.
+    pub fn checked_diff(&self) -> (f64, &'static str) {
+        if self.object.substeps() {
+            (largest(&self.reference_diff().0), "dopri5 reference")
+        } else {
+            (self.max_abs_diff(), "foamfit Euler at deltaT")
+        }
     }
 
     /// OpenFOAM and foamfit's Euler against the Dormand-Prince reference.
@@ -370,6 +387,17 @@ impl Crosscheck {
             max_diff(&self.times, &self.rust.states, &self.reference.states),
         )
     }
+}
+
+/// The largest of the component maxima (NaN if any is NaN).
+fn largest(d: &ComponentMax) -> f64 {
+    d.iter().map(|d| d.0).fold(0.0, |m: f64, d| {
+        if d.is_nan() || m.is_nan() {
+            f64::NAN
+        } else {
+            m.max(d)
+        }
+    })
 }
 
 fn dir_name(p: &Path) -> String {
