@@ -147,7 +147,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         );
     }
     eprintln!(
-        "  max |dA| to the {against} = {m:.3e} <= tol {:e}: OK",
+        "  max |dA| = {m:.3e} <= tol {:e} (against the {against}): OK",
         args.tol
     );
     Ok(())
