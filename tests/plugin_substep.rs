@@ -26,7 +26,7 @@ use common::{openfoam_ready, plugin_library, repo};
 use foamfit::closure::ClosureKind;
 use foamfit::integrate::{IntegratorOptions, Scheme};
 use foamfit::openfoam::case::{write_cuboid, CuboidSpec, ParamsSource, Viscosity};
-use foamfit::openfoam::crosscheck::{crosscheck, max_diff, ComponentMax, Crosscheck};
+use foamfit::openfoam::crosscheck::{crosscheck, largest, max_diff, Crosscheck};
 use foamfit::openfoam::run::{run_case, RunOptions};
 use foamfit::simulation::OrientationProblem;
 use std::fs;
@@ -71,16 +71,6 @@ fn run(dir: &Path, dt: f64, extra: &str) -> (Crosscheck, String) {
     let cc = crosscheck(dir, None).expect("crosscheck");
     let log = fs::read_to_string(dir.join("log.pimpleFoam")).unwrap();
     (cc, log)
-}
-
-fn max_of(d: &ComponentMax) -> f64 {
-    d.iter().map(|x| x.0).fold(0.0, |m: f64, x| {
-        if x.is_nan() || m.is_nan() {
-            f64::NAN
-        } else {
-            m.max(x)
-        }
-    })
 }
 
 /// The function object's execute lines.
@@ -137,8 +127,8 @@ fn check_dt(dt: f64, n_expected: usize) {
     assert!(spread <= 1e-12, "dt {dt}: spread over cells {spread}");
 
     // Both against the converged ODE solution.
-    let err_plain = max_of(&plain.reference_diff().0);
-    let err_sub = max_of(&sub.reference_diff().0);
+    let err_plain = largest(&plain.reference_diff().0);
+    let err_sub = largest(&sub.reference_diff().0);
     eprintln!(
         "G dt = {dt}: |OpenFOAM - dopri5 1e-10| = {err_plain:.3e} (Euler), {err_sub:.3e} \
          (maxStrainPerSubstep {STRAIN}, {n_expected} RK4 sub-steps), ratio {:.0}; \
@@ -170,7 +160,7 @@ fn check_dt(dt: f64, n_expected: usize) {
             },
         )
         .unwrap();
-    let rk4_diff = max_of(&max_diff(&sub.times, &sub.openfoam, &rk4.states));
+    let rk4_diff = largest(&max_diff(&sub.times, &sub.openfoam, &rk4.states));
     eprintln!(
         "G dt = {dt}: |OpenFOAM sub-stepped - foamfit RK4 at dt/{n_expected}| = {rk4_diff:.1e}"
     );

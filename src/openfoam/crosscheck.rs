@@ -390,7 +390,7 @@ impl Crosscheck {
 }
 
 /// The largest of the component maxima (NaN if any is NaN).
-fn largest(d: &ComponentMax) -> f64 {
+pub fn largest(d: &ComponentMax) -> f64 {
     d.iter().map(|d| d.0).fold(0.0, |m: f64, d| {
         if d.is_nan() || m.is_nan() {
             f64::NAN
