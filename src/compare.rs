@@ -124,9 +124,7 @@ impl CtProfile {
     pub fn is_empty(&self) -> bool {
         self.z_mm.is_empty()
     }
-}
 
-impl CtProfile {
     /// A reference profile made from a simulated column (a finer run's, for mesh or
     /// time-step convergence): its cell-centre `z`'s and `A11`, `A22`, no scan band.
     pub fn from_column(col: &Column, source: PathBuf) -> CtProfile {

@@ -107,6 +107,12 @@ Mesh convergence (a coarse run against a finer one, same field, both at their la
   foamfit compare --reference-case runs/medium --case runs/coarse --field A_ardRscFitted \\
       --out conv.csv --profiles-out conv-profiles.csv --plot conv.png";
 
+/// A `--position` value.
+fn parse_position(s: &str) -> Result<Position> {
+    s.parse::<Position>()
+        .map_err(|e| anyhow::anyhow!("--position: {e}"))
+}
+
 /// The position of the `k`-th CT file.
 fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
     let given = match args.positions.len() {
@@ -120,9 +126,7 @@ fn position_of(args: &CompareArgs, k: usize, path: &Path) -> Result<Position> {
         ),
     };
     if let Some(s) = given {
-        return s
-            .parse::<Position>()
-            .map_err(|e| anyhow::anyhow!("--position: {e}"));
+        return parse_position(s);
     }
     let stem = path
         .file_name()
@@ -170,10 +174,7 @@ fn reference_profiles(
     } else {
         args.positions
             .iter()
-            .map(|s| {
-                s.parse::<Position>()
-                    .map_err(|e| anyhow::anyhow!("--position: {e}"))
-            })
+            .map(|s| parse_position(s))
             .collect::<Result<_>>()?
     };
     let data = read_case(reference, &field, time, unit, !args.no_postprocess)
@@ -594,9 +595,7 @@ fn make_synthetic(args: &CompareArgs, out: &Path, time: TimeSel, unit: MeshUnit)
         bail!("--noise: must be finite and >= 0");
     }
     let pos = match args.positions.first() {
-        Some(s) => s
-            .parse::<Position>()
-            .map_err(|e| anyhow::anyhow!("--position: {e}"))?,
+        Some(s) => parse_position(s)?,
         None => Position::Ct1,
     };
     let case = &args.cases[0];
