@@ -43,9 +43,10 @@ use sha2::{Digest, Sha256};
 
 use super::dict::{Dict, FoamFileWriter, Value};
 use super::error::FoamError;
+use super::plugin::{AnisotropicViscosity, FiberOrientation, MatrixViscosity};
 use crate::closure::ClosureKind;
 use crate::material::{pipes_viscosities, Equivalent};
-use crate::model::{ModelKind, ModelSpec};
+use crate::model::ModelSpec;
 use crate::params::Params;
 
 /// File name of the plugin library (built by `scripts/build-plugin.sh`).
@@ -381,15 +382,8 @@ fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     Ok(spec)
 }
 
-/// The plugin's model name.
-pub fn plugin_model_name(kind: ModelKind) -> &'static str {
-    match kind {
-        ModelKind::Jeffery => "Jeffery",
-        ModelKind::FolgarTucker => "FT",
-        ModelKind::Rsc => "RSC",
-        ModelKind::ArdRsc => "ARD-RSC",
-    }
-}
+/// The plugin's model name (the table is [`super::plugin::model_name`]).
+pub use super::plugin::model_name as plugin_model_name;
 
 fn header_banner(what: &str) -> String {
     format!(
@@ -487,34 +481,14 @@ pub fn write_cuboid(
     })
 }
 
-/// Factor on [`max_directional_viscosity`] for the implicit viscosity.
-pub const STABILITY_MARGIN: f64 = 1.1;
-
-/// The largest directional viscosity `mu = (D : tau(A, D)) / (2 D : D)` of eqs. 9-11 over
-/// all orientation states `A = <p p>` and traceless `D`, for the exact fourth-order tensor
-/// `A4 = <p p p p>`. With trace-free `D`, `D : tau = c1 X + 4 c3 Y + 2 eta23 D:D` where
-/// `c1 = eta11 - 4 eta12 + eta23`, `c3 = eta12 - eta23`, `X = D:A4:D = <(p.D.p)^2>` and
-/// `Y = tr(A D D) = <|D p|^2>`; `0 <= X <= Y <= 2/3 D:D` (Cauchy-Schwarz, and the largest
-/// squared eigenvalue of a traceless `D`), so
-/// `mu <= eta23 + max(c1 + 4 c3, 4 c3, 0)/3`, reached by aligned fibers under extension
-/// along them when `c1 + 4 c3` is the largest.
-pub fn max_directional_viscosity(eta: &crate::material::PipesViscosities) -> f64 {
-    let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
-    let c3 = eta.eta12 - eta.eta23;
-    eta.eta23 + (c1 + 4.0 * c3).max(4.0 * c3).max(0.0) / 3.0
-}
+pub use super::plugin::{max_directional_viscosity, STABILITY_MARGIN};
 
 /// transportProperties nu: with the fiber stress [`STABILITY_MARGIN`] times the largest
 /// directional viscosity (unless `nu_implicit` is given), else the matrix's.
 fn implicit_viscosity(spec: &CuboidSpec, params: &Params) -> f64 {
     match (spec.viscosity, params.fiber.volume_fraction) {
         (Viscosity::Anisotropic, Some(phi)) => spec.nu_implicit.unwrap_or_else(|| {
-            STABILITY_MARGIN
-                * max_directional_viscosity(&pipes_viscosities(
-                    spec.nu_matrix,
-                    phi,
-                    params.fiber.aspect_ratio,
-                ))
+            super::plugin::implicit_viscosity(spec.nu_matrix, phi, params.fiber.aspect_ratio)
         }),
         _ => spec.nu_matrix,
     }
@@ -657,43 +631,32 @@ fn control_dict(
             format!("the geometric aspect ratio r = {r} as it is (equivalent = \"none\")")
         }
     };
-    let mut fo = Dict::new()
-        .entry("type", Value::word("fiberOrientation"))
-        .entry("libs", libs.clone())
-        .blank()
-        .entry("field", Value::word("A"))
-        .entry("U", Value::word("U"))
-        .entry("phi", Value::word("phi"))
-        .blank()
-        .comment(format!(
-            "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
-            source.path.display(),
-            source.sha256()
-        ))
-        .entry("model", Value::word(plugin_model_name(model.kind)))
-        .comment(format!(
-            "Effective aspect ratio (what the model uses): {rule}"
-        ))
-        .entry("aspectRatio", model.aspect_ratio);
-    if model.kind.uses_ci() {
-        fo.push_entry("CI", model.ci);
-    }
-    if model.kind.uses_kappa() {
-        fo.push_entry("kappa", model.kappa);
-    }
-    if model.kind.uses_b() {
-        fo.push_entry("b", Value::list(model.b));
-    }
-    fo = fo
-        .blank()
-        .comment(
-            "Clip negative eigenvalues and renormalise after each step (explicit Euler from\n\
-             diag(1,0,0) leaves the positive semi-definite set by about -dt^2 in the first\n\
-             step); foamfit crosscheck integrates with the same setting (--project).",
+    let mut object = FiberOrientation::new(vec![lib.clone()], "A", *model);
+    object.projection = spec.projection;
+    let fo = object
+        .to_dict()
+        .before("field", Dict::new().blank())
+        .before(
+            "model",
+            Dict::new().blank().comment(format!(
+                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
+                source.path.display(),
+                source.sha256()
+            )),
         )
-        .entry(
+        .before(
+            "aspectRatio",
+            Dict::new().comment(format!(
+                "Effective aspect ratio (what the model uses): {rule}"
+            )),
+        )
+        .before(
             "projection",
-            Value::word(if spec.projection { "on" } else { "off" }),
+            Dict::new().blank().comment(
+                "Clip negative eigenvalues and renormalise after each step (explicit Euler from\n\
+                 diag(1,0,0) leaves the positive semi-definite set by about -dt^2 in the first\n\
+                 step); foamfit crosscheck integrates with the same setting (--project).",
+            ),
         );
     let n_steps = spec.n_steps();
     let end_time = n_steps as f64 * spec.dt;
@@ -923,25 +886,37 @@ fn fv_options(spec: &CuboidSpec, params: &Params) -> Result<FoamFileWriter, Case
     let phi = params.fiber.volume_fraction.ok_or_else(|| {
         CaseError::Params("fiber.volume_fraction: the anisotropic viscosity needs it".into())
     })?;
-    let coeffs = Dict::new()
-        .entry("fields", Value::list(["U"]))
-        .entry("A", Value::word("A"))
-        .entry("volumeFraction", phi)
-        .comment("Geometric aspect ratio l/d (eq. 11 uses it, not the effective one)")
-        .entry("aspectRatio", params.fiber.aspect_ratio)
-        .comment("Matrix viscosity nu_M, m2/s (1000 Pa s / 1000 kg/m3)")
-        .entry("nu", spec.nu_matrix)
+    let option = AnisotropicViscosity {
+        fields: vec!["U".into()],
+        a: "A".into(),
+        volume_fraction: phi,
+        aspect_ratio: params.fiber.aspect_ratio,
+        phase: None,
+        matrix: MatrixViscosity::Constant {
+            nu: spec.nu_matrix,
+            nu_implicit: None,
+        },
+    };
+    let mut fiber = option
+        .to_dict()
+        .before("anisotropicViscosityCoeffs", Dict::new().blank());
+    let coeffs = fiber
+        .sub_mut("anisotropicViscosityCoeffs")
+        .expect("to_dict writes the coefficients");
+    *coeffs = std::mem::take(coeffs)
+        .before(
+            "aspectRatio",
+            Dict::new()
+                .comment("Geometric aspect ratio l/d (eq. 11 uses it, not the effective one)"),
+        )
+        .before(
+            "nu",
+            Dict::new().comment("Matrix viscosity nu_M, m2/s (1000 Pa s / 1000 kg/m3)"),
+        )
         .comment("nuImplicit: not given, read from transportProperties (nu)");
     let body = Dict::new()
         .comment("Anisotropic (Pipes) viscosity of the suspension, paper eqs. 9-11")
-        .sub(
-            "fiberViscosity",
-            Dict::new()
-                .entry("type", Value::word("anisotropicViscosity"))
-                .entry("active", Value::word("yes"))
-                .blank()
-                .sub("anisotropicViscosityCoeffs", coeffs),
-        );
+        .sub("fiberViscosity", fiber);
     Ok(file(
         "dictionary",
         "constant",

@@ -27,11 +27,11 @@ use super::field::{
     mesh_n_cells, processor_dirs, read_case_field, read_cell_centres, read_dict, read_vector_field,
     time_dirs,
 };
-use super::parse::{EntryValue, FoamDict, TokenKind};
+use super::plugin::switch;
 use crate::closure::ClosureKind;
 use crate::integrate::{IntegratorOptions, Scheme, Trajectory};
 use crate::kinematics::VelocityGradient;
-use crate::model::{ModelKind, ModelSpec};
+use crate::model::ModelSpec;
 use crate::params::Params;
 use crate::simulation::{OrientationProblem, ProblemError};
 use crate::tensor::SymTensor;
@@ -39,32 +39,7 @@ use crate::tensor::SymTensor;
 /// Relative tolerance of the Dormand-Prince reference.
 pub const REFERENCE_RTOL: f64 = 1e-10;
 
-/// A `fiberOrientation` function object as written in `controlDict`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FiberObject {
-    /// Its name in `functions`.
-    pub name: String,
-    /// The orientation field (`field`, default `A`).
-    pub field: String,
-    pub model: Option<String>,
-    pub aspect_ratio: Option<f64>,
-    pub xi: Option<f64>,
-    pub ci: Option<f64>,
-    pub kappa: Option<f64>,
-    /// `b` as written (five numbers expected).
-    pub b: Option<Vec<f64>>,
-    pub projection: bool,
-    /// `maxStrainPerSubstep` (per-cell RK4 sub-steps of the source; 0 or absent: off).
-    pub max_strain_per_substep: f64,
-}
-
-impl FiberObject {
-    /// Whether the plugin sub-steps the source (then it does not take the paper's one
-    /// Euler step per `deltaT`, and the checked reference is Dormand-Prince).
-    pub fn substeps(&self) -> bool {
-        self.max_strain_per_substep > 0.0
-    }
-}
+pub use super::plugin::{read_fiber_objects, FiberObject};
 
 #[derive(Debug, thiserror::Error)]
 pub enum CrosscheckError {
@@ -83,119 +58,14 @@ fn case_err(path: &Path, msg: impl Into<String>) -> CrosscheckError {
     }
 }
 
-fn numbers(d: &FoamDict, key: &str) -> Option<Vec<f64>> {
-    let toks = d.get_tokens(key)?;
-    let mut out = Vec::new();
-    for t in toks {
-        match &t.kind {
-            TokenKind::Punct('(') | TokenKind::Punct(')') => {}
-            TokenKind::Num(x) => out.push(*x),
-            TokenKind::Int(i) => out.push(*i as f64),
-            TokenKind::List { values, .. } => out.extend(values.expand(values.len()?)?),
-            _ => return None,
-        }
-    }
-    Some(out)
-}
-
-/// OpenFOAM's Switch words.
-fn switch(d: &FoamDict, key: &str) -> Option<bool> {
-    match d.get_tokens(key)? {
-        [t] => match &t.kind {
-            TokenKind::Word(w) | TokenKind::Str(w) => match w.to_ascii_lowercase().as_str() {
-                "on" | "yes" | "true" | "y" | "t" => Some(true),
-                "off" | "no" | "false" | "n" | "f" | "none" => Some(false),
-                _ => None,
-            },
-            TokenKind::Int(i) => Some(*i != 0),
-            _ => None,
-        },
-        _ => None,
-    }
-}
-
-/// The `fiberOrientation` function objects of `case/system/controlDict`, in file order.
-pub fn read_fiber_objects(case: &Path) -> Result<Vec<FiberObject>, FoamError> {
-    let path = case.join("system").join("controlDict");
-    let parsed = read_dict(&path)?;
-    let Some(functions) = parsed.body.get_dict("functions") else {
-        return Ok(Vec::new());
-    };
-    let mut out = Vec::new();
-    for e in &functions.entries {
-        let EntryValue::Dict(d) = &e.value else {
-            continue;
-        };
-        if d.get_word("type") != Some("fiberOrientation") {
-            continue;
-        }
-        if switch(d, "enabled") == Some(false) {
-            continue;
-        }
-        out.push(FiberObject {
-            name: e.key.clone(),
-            field: d.get_word("field").unwrap_or("A").to_string(),
-            model: d.get_word("model").map(str::to_string),
-            aspect_ratio: d.get_f64("aspectRatio"),
-            xi: d.get_f64("xi"),
-            ci: d.get_f64("CI"),
-            kappa: d.get_f64("kappa"),
-            b: numbers(d, "b"),
-            projection: switch(d, "projection").unwrap_or(false),
-            max_strain_per_substep: d.get_f64("maxStrainPerSubstep").unwrap_or(0.0),
-        });
-    }
-    Ok(out)
-}
-
 impl FiberObject {
-    /// The model as foamfit's [`ModelSpec`] (the plugin's names and entries; an `xi` is
-    /// turned back into the aspect ratio `sqrt((1 + xi)/(1 - xi))`).
+    /// The model as foamfit's [`ModelSpec`], as the plugin reads it
+    /// ([`super::plugin::FiberOrientation::from_dict`]).
     pub fn model_spec(&self, control: &Path) -> Result<ModelSpec, CrosscheckError> {
-        let err = |m: String| case_err(control, format!("functions/{}: {m}", self.name));
-        let name = self
-            .model
-            .as_deref()
-            .ok_or_else(|| err("no 'model'".into()))?;
-        let kind = match name.to_ascii_lowercase().as_str() {
-            "ft" | "folgar-tucker" | "folgartucker" => ModelKind::FolgarTucker,
-            "rsc" => ModelKind::Rsc,
-            "ard-rsc" | "ardrsc" | "ard_rsc" => ModelKind::ArdRsc,
-            "jeffery" => ModelKind::Jeffery,
-            _ => return Err(err(format!("unknown model '{name}'"))),
-        };
-        let aspect_ratio = match (self.aspect_ratio, self.xi) {
-            (Some(r), None) => r,
-            (None, Some(xi)) if xi > -1.0 && xi < 1.0 => ((1.0 + xi) / (1.0 - xi)).sqrt(),
-            (None, Some(xi)) => return Err(err(format!("xi = {xi} is not in (-1, 1)"))),
-            _ => return Err(err("give exactly one of 'aspectRatio' and 'xi'".into())),
-        };
-        let ci = if kind.uses_ci() {
-            self.ci.ok_or_else(|| err("no 'CI'".into()))?
-        } else {
-            0.0
-        };
-        let kappa = if kind.uses_kappa() {
-            self.kappa.ok_or_else(|| err("no 'kappa'".into()))?
-        } else {
-            1.0
-        };
-        let b = if kind.uses_b() {
-            let v = self.b.as_ref().ok_or_else(|| err("no 'b'".into()))?;
-            <[f64; 5]>::try_from(v.as_slice())
-                .map_err(|_| err(format!("'b' has {} numbers, 5 expected", v.len())))?
-        } else {
-            [0.0; 5]
-        };
-        let spec = ModelSpec {
-            kind,
-            aspect_ratio,
-            ci,
-            kappa,
-            b,
-        };
-        spec.validate().map_err(|e| err(e.to_string()))?;
-        Ok(spec)
+        match &self.config {
+            Ok(c) => Ok(c.model),
+            Err(e) => Err(case_err(control, format!("functions/{}: {e}", self.name))),
+        }
     }
 }
 

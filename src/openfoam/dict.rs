@@ -218,6 +218,30 @@ impl Dict {
     pub fn push_comment(&mut self, text: impl Into<String>) {
         self.items.push(Item::Comment(text.into()));
     }
+    /// Inserts the items of `prefix` (typically comments and blank lines) before the entry
+    /// or sub-dictionary `key` (appends them if there is none): a writer's commentary on
+    /// a dictionary built elsewhere (e.g. by [`super::plugin`]).
+    pub fn before(mut self, key: &str, prefix: Dict) -> Self {
+        let at = self
+            .items
+            .iter()
+            .position(|i| matches!(i, Item::Entry(k, _) | Item::Sub(k, _) if k == key))
+            .unwrap_or(self.items.len());
+        self.items.splice(at..at, prefix.items);
+        self
+    }
+    /// The sub-dictionary `key`, to annotate or extend it.
+    pub fn sub_mut(&mut self, key: &str) -> Option<&mut Dict> {
+        self.items.iter_mut().find_map(|i| match i {
+            Item::Sub(k, d) if k == key => Some(d),
+            _ => None,
+        })
+    }
+    /// Appends the items of `other`.
+    pub fn append(mut self, other: Dict) -> Self {
+        self.items.extend(other.items);
+        self
+    }
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }

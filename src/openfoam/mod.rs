@@ -4,6 +4,9 @@
 //!   compact `N{v}`), cell centres, label lists, time directories, decomposed cases;
 //! * [`dict`]: writing dictionaries that look hand-written and that OpenFOAM reads;
 //! * [`parse`]: the generic nom-based parser under [`field`];
+//! * [`plugin`]: the plugin's dictionaries as typed values, its model names and the
+//!   implicit-viscosity rule, shared by the case writers ([`case`], [`plate`]) and the
+//!   readers ([`crosscheck`], [`run`]);
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
 //!   entry.
 
@@ -14,6 +17,7 @@ pub mod error;
 pub mod field;
 pub mod parse;
 pub mod plate;
+pub mod plugin;
 pub mod run;
 
 pub use error::{FoamError, Loc};

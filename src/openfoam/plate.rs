@@ -30,7 +30,6 @@ use serde::{Deserialize, Serialize};
 
 use super::dict::{Dict, FoamFileWriter, Value};
 use crate::fsutil::write_atomic;
-use crate::material::pipes_viscosities;
 use crate::model::ModelSpec;
 use crate::params::Params;
 
@@ -146,7 +145,8 @@ pub struct PlateRecord {
     /// Kinematic viscosity the solver treats implicitly, m2/s (isothermal runs).
     pub nu_implicit: f64,
     /// `nu_implicit / nu_matrix`: with `thermal`, the solver's viscosity is this factor x
-    /// the cellwise Castro-Macosko `nuMatrix` (largest effective viscosity of eqs. 9-11).
+    /// the cellwise Castro-Macosko `nuMatrix` ([`super::plugin::implicit_viscosity`]: 1.1 x the
+    /// largest effective viscosity of eqs. 9-11).
     #[serde(default)]
     pub implicit_factor: f64,
     pub density: f64,
@@ -161,18 +161,6 @@ pub struct PlateRecord {
 /// of this source tree. None if neither exists.
 pub fn find_plugin() -> Option<PathBuf> {
     super::case::find_plugin_library().ok()
-}
-
-/// Kinematic viscosity the solver applies implicitly with the fiber stress: the largest
-/// effective viscosity of eqs. 9-11 (uniaxial extension along aligned fibers,
-/// `(eta11 - 4 eta12 + eta23)/3 + eta23`), at least `eta23`. With the implicit part at
-/// least half of every mode's viscosity the lagged explicit remainder is stable at any
-/// time step (amplification `|nu - nuImplicit| / nuImplicit < 1` for a diffusion mode);
-/// docs/plate.md.
-pub fn stabilising_nu(nu_matrix: f64, phi: f64, r: f64) -> f64 {
-    let p = pipes_viscosities(nu_matrix, phi, r);
-    let aligned = (p.eta11 - 4.0 * p.eta12 + p.eta23) / 3.0 + p.eta23;
-    aligned.max(p.eta23)
 }
 
 /// Sample points of the sets function object (m).
@@ -326,7 +314,7 @@ impl<'a> Setup<'a> {
             .unwrap_or(case.material.fiber.volume_fraction);
         let r_geom = case.params.fiber.aspect_ratio;
         let nu_impl = if case.anisotropic {
-            stabilising_nu(nu_m, phi, r_geom)
+            super::plugin::implicit_viscosity(nu_m, phi, r_geom)
         } else {
             nu_m
         };
@@ -459,16 +447,4 @@ pub fn initial_melt_volume(s: &Scene) -> f64 {
     let head = pi / 3.0 * s.nozzle.head_length * (rn * rn + rn * rc + rc * rc);
     let chamber = pi * rc * rc * s.chamber.length;
     (bore + head + chamber) * 1e-9
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stabilising_viscosity_exceeds_eta23() {
-        let nu = stabilising_nu(1.0, 0.1, 22.16);
-        let p = pipes_viscosities(1.0, 0.1, 22.16);
-        assert!(nu > p.eta23 && nu < p.eta11);
-    }
 }

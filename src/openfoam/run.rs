@@ -18,9 +18,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use super::crosscheck::{read_fiber_objects, FiberObject};
 use super::error::FoamError;
 use super::field::{processor_dirs, read_dict, time_dirs};
+use super::plugin::{read_fiber_objects, FiberObject};
 
 /// Default `WM_PROJECT_DIR` (Debian's package).
 pub const DEFAULT_WM_PROJECT_DIR: &str = "/usr/share/openfoam";

@@ -5,6 +5,9 @@ use std::path::Path;
 
 use super::{banner, dictionary, write, PlateError, Setup, AIR_VISCOSITY_RATIO};
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
+use crate::openfoam::plugin::{
+    AnisotropicViscosity, CastroMacoskoDict, MatrixViscosity, STABILITY_MARGIN,
+};
 
 /// `constant/transportProperties`: the melt's implicit viscosity (Newtonian or
 /// Castro-Macosko) and the pseudo-air.
@@ -17,27 +20,15 @@ pub(super) fn transport_properties(s: &Setup, out: &Path) -> Result<(), PlateErr
             .entry("nu", nu_impl)
             .entry("rho", rho),
         Some(th) => {
-            let cm = &th.viscosity;
+            let coeffs = CastroMacoskoDict {
+                model: th.viscosity,
+                rho,
+                implicit_factor,
+                t_default: th.temperature_inlet,
+            };
             Dict::new()
                 .entry("transportModel", Value::word("castroMacosko"))
-                .sub(
-                    "castroMacoskoCoeffs",
-                    Dict::new()
-                        .entry("B", cm.b)
-                        .entry("Tb", cm.tb)
-                        .entry("n", cm.n)
-                        .entry("tauStar", cm.tau_star)
-                        .entry("alphaGel", cm.alpha_gel)
-                        .entry("C1", cm.c1)
-                        .entry("C2", cm.c2)
-                        .entry("etaMax", cm.eta_max)
-                        .entry("rho", rho)
-                        .entry("implicitFactor", implicit_factor)
-                        .entry("T", Value::word("T"))
-                        .entry("cure", Value::word("cure"))
-                        .entry("TDefault", th.temperature_inlet)
-                        .entry("nuMatrix", Value::word("nuMatrix")),
-                )
+                .sub("castroMacoskoCoeffs", coeffs.to_dict())
                 .entry("rho", rho)
         }
     };
@@ -48,11 +39,11 @@ pub(super) fn transport_properties(s: &Setup, out: &Path) -> Result<(), PlateErr
             "melt: nu is the part of the viscous stress the solver treats implicitly.\n{}",
             match (case.anisotropic, case.thermal.is_some()) {
                 (true, false) => format!(
-                    "With the fiber stress it is the stabilising value {nu_impl:.6} m2/s (largest\neffective viscosity of eqs. 9-11 for matrix nu {nu_m:.6} m2/s); the fvOption\nadds the rest explicitly, so that the sum is eq. 9."
+                    "With the fiber stress it is the stabilising value {nu_impl:.6} m2/s ({STABILITY_MARGIN} x the\nlargest effective viscosity of eqs. 9-11 for matrix nu {nu_m:.6} m2/s); the\nfvOption adds the rest explicitly, so that the sum is eq. 9."
                 ),
                 (false, false) => "Newtonian matrix: nu = eta/rho.".to_string(),
                 (true, true) => format!(
-                    "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure); the solver's\nviscosity is {implicit_factor:.4} x nuMatrix (largest effective viscosity of\neqs. 9-11 over the matrix's), the fvOption adds the rest explicitly."
+                    "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure); the solver's\nviscosity is {implicit_factor:.4} x nuMatrix ({STABILITY_MARGIN} x the largest effective\nviscosity of eqs. 9-11 over the matrix's), the fvOption adds the rest explicitly."
                 ),
                 (false, true) => "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure).".to_string(),
             }
@@ -114,31 +105,24 @@ pub(super) fn fv_options(s: &Setup, out: &Path) -> Result<(), PlateError> {
         (s.phi, s.r_geom, s.nu_m, s.nu_impl, s.implicit_factor);
     let mut fvopt = Dict::new();
     if case.anisotropic {
-        fvopt.push_sub(
-            "fiberViscosity",
-            Dict::new()
-                .entry("type", Value::word("anisotropicViscosity"))
-                .entry("active", Value::word("yes"))
-                .sub(
-                    "anisotropicViscosityCoeffs",
-                    Dict::new()
-                        .entry("fields", Value::list(["U"]))
-                        .entry("A", Value::word("A"))
-                        .entry("volumeFraction", phi)
-                        .entry("aspectRatio", r_geom)
-                        .entry("phase", Value::word("alpha.melt"))
-                        .entries(match &case.thermal {
-                            None => vec![
-                                ("nu", Value::from(nu_m)),
-                                ("nuImplicit", Value::from(nu_impl)),
-                            ],
-                            Some(_) => vec![
-                                ("nuField", Value::word("nuMatrix")),
-                                ("implicitFactor", Value::from(implicit_factor)),
-                            ],
-                        }),
-                ),
-        );
+        let option = AnisotropicViscosity {
+            fields: vec!["U".into()],
+            a: "A".into(),
+            volume_fraction: phi,
+            aspect_ratio: r_geom,
+            phase: Some("alpha.melt".into()),
+            matrix: match &case.thermal {
+                None => MatrixViscosity::Constant {
+                    nu: nu_m,
+                    nu_implicit: Some(nu_impl),
+                },
+                Some(_) => MatrixViscosity::Field {
+                    nu_field: "nuMatrix",
+                    implicit_factor,
+                },
+            },
+        };
+        fvopt.push_sub("fiberViscosity", option.to_dict());
     }
     write(
         dictionary("fvOptions", "constant", fvopt),

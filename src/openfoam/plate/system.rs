@@ -8,8 +8,8 @@ use super::{
     OUTER_TOLERANCE, SOLVER,
 };
 use crate::model::ModelSpec;
-use crate::openfoam::case::plugin_model_name;
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
+use crate::openfoam::plugin::{FiberOrientation, PhaseThermal, ThermosetEnergy};
 
 /// `system/blockMeshDict`.
 pub(super) fn block_mesh_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
@@ -51,31 +51,18 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
     }
     sets_text.push_str("        )");
     let fiber_fo = |spec: &ModelSpec, field: &str| {
-        let mut d = Dict::new()
-            .entry("type", Value::word("fiberOrientation"))
-            .entry("libs", Value::list([Value::string(lib.clone())]))
-            .entry("field", Value::word(field))
-            .entry("U", Value::word("U"))
-            .entry("phi", Value::word("phi"))
-            .entry("model", Value::word(plugin_model_name(spec.kind)))
-            .entry("aspectRatio", spec.aspect_ratio);
-        if spec.kind.uses_ci() {
-            d.push_entry("CI", spec.ci);
-        }
-        if spec.kind.uses_kappa() {
-            d.push_entry("kappa", spec.kappa);
-        }
-        if spec.kind.uses_b() {
-            d.push_entry("b", Value::list(spec.b));
-        }
-        d.entry("projection", Value::word("on"))
-            .comment(
+        let mut object = FiberOrientation::new(vec![lib.clone()], field, *spec);
+        object.projection = true;
+        object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
+        object.to_dict().before(
+            "maxStrainPerSubstep",
+            Dict::new().comment(
                 "|L| dt reaches 0.5..3 at the flow's Courant-limited step: one Euler step\n\
                  of the orientation ODE per time step leaves the PSD set there; RK4\n\
                  sub-steps with |L| h <= 0.25 per cell (RK4 local error ~ (|L| h)^5 / 120\n\
                  = 8e-6; 0.05 doubled the cost of a step with four models).",
-            )
-            .entry("maxStrainPerSubstep", MAX_STRAIN_PER_SUBSTEP)
+            ),
+        )
     };
     let mut functions = Dict::new().sub("fiberOrientation1", fiber_fo(spec, "A"));
     for (field, s) in passive_specs {
@@ -83,47 +70,29 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
         functions.push_sub(format!("fiberOrientation_{field}"), fiber_fo(s, field));
     }
     if let Some(th) = &case.thermal {
-        let ks = &th.cure;
+        let energy = ThermosetEnergy {
+            libs: vec![lib.clone()],
+            phase: Some("alpha.melt".into()),
+            implicit_factor,
+            viscous_heating: true,
+            melt: PhaseThermal {
+                rho,
+                cp: th.specific_heat,
+                lambda: th.conductivity,
+            },
+            air: Some(PhaseThermal {
+                rho: th.air.density,
+                cp: th.air.specific_heat,
+                lambda: th.air.conductivity,
+            }),
+            cure: th.cure,
+        };
         functions.push_sub(
             "thermosetEnergy1",
-            Dict::new()
-                .entry("type", Value::word("thermosetEnergy"))
-                .entry("libs", Value::list([Value::string(lib.clone())]))
-                .entry("T", Value::word("T"))
-                .entry("cure", Value::word("cure"))
-                .entry("phase", Value::word("alpha.melt"))
-                .entry("phi", Value::word("phi"))
-                .entry("U", Value::word("U"))
-                .entry("nuMatrix", Value::word("nuMatrix"))
-                .entry("tauFiber", Value::word("tauFiber"))
-                .comment("= the castroMacosko and anisotropicViscosity implicitFactor")
-                .entry("implicitFactor", implicit_factor)
-                .entry("viscousHeating", Value::word("yes"))
-                .sub(
-                    "melt",
-                    Dict::new()
-                        .entry("rho", rho)
-                        .entry("cp", th.specific_heat)
-                        .entry("lambda", th.conductivity),
-                )
-                .sub(
-                    "air",
-                    Dict::new()
-                        .entry("rho", th.air.density)
-                        .entry("cp", th.air.specific_heat)
-                        .entry("lambda", th.air.conductivity),
-                )
-                .sub(
-                    "kamalSourour",
-                    Dict::new()
-                        .entry("A1", ks.a1)
-                        .entry("E1", ks.e1)
-                        .entry("A2", ks.a2)
-                        .entry("E2", ks.e2)
-                        .entry("m", ks.m)
-                        .entry("n", ks.n)
-                        .entry("heatOfReaction", ks.heat_of_reaction),
-                ),
+            energy.to_dict().before(
+                "implicitFactor",
+                Dict::new().comment("= the castroMacosko and anisotropicViscosity implicitFactor"),
+            ),
         );
     }
     let mut sampled = vec![
