@@ -37,13 +37,23 @@ pub use material::{
     AirToml, CastroMacoskoToml, KamalSourourToml, Material, MaterialFiber, MaterialMelt,
     ThermalToml, ThermosetMaterial, DEFAULT_MATERIAL,
 };
-pub use mesh::{Part, PatchKind, PlateMesh};
+pub use mesh::{Part, PatchKind, PlateMesh, Symmetry};
 pub use presets::ModelPreset;
 pub use scene::{MeshSpec, Resolution, Scene};
 
 pub use super::case::{PLUGIN_DIR_ENV, PLUGIN_LIBRARY};
-/// Flow Courant number limit (creeping flow, implicit momentum: may exceed 1).
-pub const MAX_CO: f64 = 2.0;
+/// Flow Courant number limit (creeping flow, implicit momentum: may exceed 1). Where the
+/// melt has filled the sprue foot the flow's Courant number, not the interface's, set the
+/// step: at 2, 1,440 steps for the quick (quarter, 5 across) fill; at 10, 434 steps and
+/// the interface Courant number limits from then on (30: 394 steps). The orientation
+/// keeps its accuracy through [`MAX_ORIENTATION_COURANT`] (docs/plate.md).
+pub const MAX_CO: f64 = 10.0;
+/// The orientation's Courant number limit per sub-cycle (the plugin's `maxCourant`): with
+/// the flow frozen over the step, each orientation field is advanced in
+/// `ceil(Co / 2)` cycles. Measured on the quick fill at flow maxCo 10: without cycles A
+/// differs from the maxCo 2 run by up to 0.035 (core A22 at CT1), with cycles at 2 by at
+/// most 0.006, for 2.4x less CPU than the maxCo 2 run.
+pub const MAX_ORIENTATION_COURANT: f64 = 2.0;
 /// Interface Courant number limit per time step, with semi-implicit MULES
 /// (`MULESCorr yes`: a bounded implicit upwind predictor, then the limited explicit
 /// correction). Explicit MULES at 0.5 was 3.8x slower (dt 4.8e-4 s against 1.8e-3 s);
@@ -96,6 +106,11 @@ pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlateError +
 pub struct PlateCase {
     pub scene: Scene,
     pub resolution: Resolution,
+    /// The cell counts and sizes: `resolution.spec()`, or that with changes
+    /// (`--cells-across`, `--cell-size`).
+    pub mesh: MeshSpec,
+    /// The meshed part (full, half or quarter plate with symmetry planes).
+    pub symmetry: Symmetry,
     pub material: Material,
     pub params: Params,
     /// Label of where the parameters came from (preset name or file).
@@ -122,6 +137,13 @@ pub struct PlateCase {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlateRecord {
     pub resolution: String,
+    /// The meshed part; `speed_cm3_s`, `cavity_volume` and `initial_melt_volume` are the
+    /// whole part's, the mesh holds `symmetry.fraction()` of them.
+    #[serde(default)]
+    pub symmetry: Symmetry,
+    /// The cell counts and sizes used.
+    #[serde(default)]
+    pub mesh: Option<MeshSpec>,
     pub n_cells: usize,
     pub cells_per_part: Vec<(String, usize)>,
     pub speed_cm3_s: f64,
@@ -164,22 +186,39 @@ pub fn find_plugin() -> Option<PathBuf> {
 }
 
 /// Sample points of the sets function object (m).
-pub fn sample_sets(scene: &Scene, mesh: &MeshSpec) -> Vec<(String, Vec<[f64; 3]>)> {
+pub fn sample_sets(
+    scene: &Scene,
+    mesh: &MeshSpec,
+    symmetry: Symmetry,
+) -> Vec<(String, Vec<[f64; 3]>)> {
     let mm = 1e-3;
+    // On a symmetry plane the points would lie on boundary faces, where the sets'
+    // cell search may miss them: 1 um into the meshed part.
+    let y_in = if symmetry == Symmetry::Full {
+        0.0
+    } else {
+        1e-3
+    };
     let h = scene.plate.thickness;
     let n = mesh.n_thickness;
     let dz = h / n as f64;
     let through = |ct: [f64; 2]| -> Vec<[f64; 3]> {
         // Cell-centre heights, from the sprue-side surface (x3 = 0) down.
         (0..n)
-            .map(|k| [ct[0] * mm, ct[1] * mm, -(k as f64 + 0.5) * dz * mm])
+            .map(|k| [ct[0] * mm, (ct[1] + y_in) * mm, -(k as f64 + 0.5) * dz * mm])
             .collect()
     };
     let end = scene.sampling.ct2[0];
     let steps = (end / scene.sampling.flow_path_step).floor() as usize;
     let along = |z: f64| -> Vec<[f64; 3]> {
         (0..=steps)
-            .map(|i| [i as f64 * scene.sampling.flow_path_step * mm, 0.0, z * mm])
+            .map(|i| {
+                [
+                    i as f64 * scene.sampling.flow_path_step * mm,
+                    y_in * mm,
+                    z * mm,
+                ]
+            })
             .collect()
     };
     vec![
@@ -297,10 +336,13 @@ impl<'a> Setup<'a> {
                 .map_err(|(f, m)| PlateError::Params(format!("{name}: {f}: {m}")))?;
             passive_specs.push((format!("A_{name}"), s));
         }
-        let mspec = case.resolution.spec();
-        let mesh = PlateMesh::build(&case.scene, &mspec);
+        let mspec = case.mesh;
+        mspec
+            .validate()
+            .map_err(|m| PlateError::Invalid(format!("mesh: {m}")))?;
+        let mesh = PlateMesh::build(&case.scene, &mspec, case.symmetry);
         let scene = &case.scene;
-        let q = case.speed_cm3_s * 1e-6; // m3/s
+        let q = case.speed_cm3_s * 1e-6; // m3/s, the whole part
         let cavity = scene.cavity_volume() * 1e-9;
         let fill_time = cavity / q;
         let end_time = fill_time * (1.0 + scene.sampling.fill_margin) * case.fill_fraction;
@@ -326,7 +368,7 @@ impl<'a> Setup<'a> {
             None => PLUGIN_LIBRARY.to_string(),
         };
 
-        let sets = sample_sets(scene, &mspec);
+        let sets = sample_sets(scene, &mspec, case.symmetry);
         Ok(Setup {
             case,
             spec,
@@ -369,15 +411,15 @@ pub fn write_plate_case(
     constant::fv_options(&s, out)?;
     fields::alpha(&s, out)?;
     fields::velocity(&s, out)?;
-    fields::pressure(out)?;
+    fields::pressure(&s, out)?;
     for name in
         std::iter::once("A".to_string()).chain(s.passive_specs.iter().map(|(f, _)| f.clone()))
     {
-        fields::orientation(&name, out)?;
+        fields::orientation(&s, &name, out)?;
     }
     if let Some(th) = &case.thermal {
         fields::temperature(&s, th, out)?;
-        fields::cure(out)?;
+        fields::cure(&s, out)?;
     }
     write_record(&s, out)
 }
@@ -388,6 +430,8 @@ fn write_record(s: &Setup, out: &Path) -> Result<PlateRecord, PlateError> {
     let initial_melt_volume = initial_melt_volume(scene);
     let record = PlateRecord {
         resolution: case.resolution.name().into(),
+        symmetry: case.symmetry,
+        mesh: Some(case.mesh),
         n_cells: mesh.n_cells(),
         cells_per_part: mesh
             .cells_per_part()

@@ -184,6 +184,9 @@ pub struct FiberOrientation {
     /// `maxStrainPerSubstep`: RK4 sub-steps of the source with `|L| h` at most this
     /// (None, or 0: one Euler step per time step).
     pub max_strain_per_substep: Option<f64>,
+    /// `maxCourant`: orientation sub-cycles of at most this Courant number with the flow
+    /// frozen over the step (None, or 0: one cycle).
+    pub max_courant: Option<f64>,
 }
 
 impl FiberOrientation {
@@ -198,6 +201,7 @@ impl FiberOrientation {
             model,
             projection: false,
             max_strain_per_substep: None,
+            max_courant: None,
         }
     }
 
@@ -208,7 +212,7 @@ impl FiberOrientation {
     }
 
     /// `type libs field U phi model aspectRatio [CI] [kappa] [b] projection
-    /// [maxStrainPerSubstep]`.
+    /// [maxStrainPerSubstep] [maxCourant]`.
     pub fn to_dict(&self) -> Dict {
         let m = &self.model;
         let mut d = Dict::new().entry("type", Value::word("fiberOrientation"));
@@ -236,6 +240,9 @@ impl FiberOrientation {
         );
         if let Some(s) = self.max_strain_per_substep {
             d.push_entry("maxStrainPerSubstep", s);
+        }
+        if let Some(c) = self.max_courant {
+            d.push_entry("maxCourant", c);
         }
         d
     }
@@ -285,6 +292,7 @@ impl FiberOrientation {
             model,
             projection: switch(d, "projection").unwrap_or(false),
             max_strain_per_substep: d.get_f64("maxStrainPerSubstep"),
+            max_courant: d.get_f64("maxCourant"),
         })
     }
 }
@@ -692,6 +700,7 @@ mod tests {
         let mut fo = FiberOrientation::new(vec!["/x/libfoamfitFiber.so".into()], "A_ft", model);
         fo.projection = true;
         fo.max_strain_per_substep = Some(0.25);
+        fo.max_courant = Some(2.0);
         assert_eq!(
             FiberOrientation::from_dict(&parse(fo.to_dict())).unwrap(),
             fo

@@ -6,13 +6,28 @@ use std::path::Path;
 
 use super::{banner, patch, write, PlateError, Setup};
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
-use crate::openfoam::plate::ThermosetMaterial;
+use crate::openfoam::plate::{Symmetry, ThermosetMaterial};
 
 /// The quasi-isotropic melt from the screw chamber (paper Sect. 3.3.2).
 const ISOTROPIC: [f64; 6] = [1.0 / 3.0, 0.0, 0.0, 1.0 / 3.0, 0.0, 1.0 / 3.0];
 
-/// A field file of `0/`.
-fn field(class: &str, name: &str, dims: [i32; 7], internal: Value, bf: Dict) -> FoamFileWriter {
+/// A field file of `0/`. On a half or quarter model the symmetry planes take OpenFOAM's
+/// constraint types (symmetryPlane) from `caseDicts/setConstraintTypes`.
+fn field(
+    s: &Setup,
+    class: &str,
+    name: &str,
+    dims: [i32; 7],
+    internal: Value,
+    bf: Dict,
+) -> FoamFileWriter {
+    let bf = if s.case.symmetry == Symmetry::Full {
+        bf
+    } else {
+        Dict::new()
+            .raw("#includeEtc \"caseDicts/setConstraintTypes\"")
+            .append(bf)
+    };
     FoamFileWriter::new(class, name)
         .location("0")
         .banner(banner(name))
@@ -62,6 +77,7 @@ pub(super) fn alpha(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let alpha_bf = scalar_bf(None, 1.0, patch("zeroGradient"), 0.0);
     write(
         field(
+            s,
             "volScalarField",
             "alpha.melt",
             [0; 7],
@@ -78,8 +94,9 @@ pub(super) fn velocity(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let u_bf = Dict::new()
         .sub(
             "inlet",
+            // The inlet patch of a half or quarter model takes its share of the flow.
             patch("flowRateInletVelocity")
-                .entry("volumetricFlowRate", s.q)
+                .entry("volumetricFlowRate", s.q * s.case.symmetry.fraction())
                 .entry("value", zero3.clone()),
         )
         .sub("walls", patch("noSlip"))
@@ -88,13 +105,20 @@ pub(super) fn velocity(s: &Setup, out: &Path) -> Result<(), PlateError> {
             patch("pressureInletOutletVelocity").entry("value", zero3.clone()),
         );
     write(
-        field("volVectorField", "U", [0, 1, -1, 0, 0, 0, 0], zero3, u_bf),
+        field(
+            s,
+            "volVectorField",
+            "U",
+            [0, 1, -1, 0, 0, 0, 0],
+            zero3,
+            u_bf,
+        ),
         &out.join("0/U"),
     )
 }
 
 /// `0/p_rgh`.
-pub(super) fn pressure(out: &Path) -> Result<(), PlateError> {
+pub(super) fn pressure(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let p_bf = Dict::new()
         .sub(
             "inlet",
@@ -112,6 +136,7 @@ pub(super) fn pressure(out: &Path) -> Result<(), PlateError> {
         );
     write(
         field(
+            s,
             "volScalarField",
             "p_rgh",
             [1, -1, -2, 0, 0, 0, 0],
@@ -123,7 +148,7 @@ pub(super) fn pressure(out: &Path) -> Result<(), PlateError> {
 }
 
 /// `0/<name>`: an orientation field (the coupled `A` or a passive one), quasi-isotropic.
-pub(super) fn orientation(name: &str, out: &Path) -> Result<(), PlateError> {
+pub(super) fn orientation(s: &Setup, name: &str, out: &Path) -> Result<(), PlateError> {
     let a_bf = Dict::new()
         .comment("quasi-isotropic melt from the screw chamber (paper Sect. 3.3.2)")
         .sub(
@@ -134,6 +159,7 @@ pub(super) fn orientation(name: &str, out: &Path) -> Result<(), PlateError> {
         .sub("vents", patch("zeroGradient"));
     write(
         field(
+            s,
             "volSymmTensorField",
             name,
             [0; 7],
@@ -164,6 +190,7 @@ pub(super) fn temperature(s: &Setup, th: &ThermosetMaterial, out: &Path) -> Resu
     );
     write(
         field(
+            s,
             "volScalarField",
             "T",
             [0, 0, 0, 1, 0, 0, 0],
@@ -175,7 +202,7 @@ pub(super) fn temperature(s: &Setup, th: &ThermosetMaterial, out: &Path) -> Resu
 }
 
 /// `0/cure`: uncured.
-pub(super) fn cure(out: &Path) -> Result<(), PlateError> {
+pub(super) fn cure(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let cure_bf = scalar_bf(
         Some("uncured compound from the screw chamber"),
         0.0,
@@ -184,6 +211,7 @@ pub(super) fn cure(out: &Path) -> Result<(), PlateError> {
     );
     write(
         field(
+            s,
             "volScalarField",
             "cure",
             [0; 7],

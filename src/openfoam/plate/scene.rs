@@ -202,6 +202,10 @@ impl Scene {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Resolution {
+    /// 5 cells across, 8 x 6 mm in-plane: for trying the pipeline and for CI.
+    Quick,
+    /// 11 cells across (the paper's thickness resolution), 8 x 6 mm in-plane.
+    Standard,
     Coarse,
     Medium,
     Paper,
@@ -210,6 +214,8 @@ pub enum Resolution {
 impl Resolution {
     pub fn name(self) -> &'static str {
         match self {
+            Resolution::Quick => "quick",
+            Resolution::Standard => "standard",
             Resolution::Coarse => "coarse",
             Resolution::Medium => "medium",
             Resolution::Paper => "paper",
@@ -241,6 +247,15 @@ impl Resolution {
                 n_along_sprue_nozzle: 45,
                 dz_chamber: 4.0,
             },
+            // The coarse mesh; with the default quarter model 2,030 cells.
+            Resolution::Quick => Resolution::Coarse.spec(),
+            // The paper's 11 cells across the thickness (Sect. 3.3.2, after Wittemann et
+            // al. 2019: at least 10) on the coarse in-plane mesh: the thickness sets the
+            // shell-core structure, the in-plane size matters much less (docs/plate.md).
+            Resolution::Standard => MeshSpec {
+                n_thickness: 11,
+                ..Resolution::Coarse.spec()
+            },
             Resolution::Coarse => MeshSpec {
                 n_around: 16,
                 n_ring: 3,
@@ -255,7 +270,7 @@ impl Resolution {
 }
 
 /// Per-part resolution.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MeshSpec {
     /// Cells around the round parts (a multiple of 4: core n/4 x n/4).
     pub n_around: usize,
@@ -270,6 +285,39 @@ pub struct MeshSpec {
     pub n_along_sprue_nozzle: usize,
     /// Cell size along x3 in the nozzle head cone and the chamber, in mm.
     pub dz_chamber: f64,
+}
+
+impl MeshSpec {
+    /// Checks the counts the block structure needs.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.n_around < 8 || !self.n_around.is_multiple_of(8) {
+            return Err(format!(
+                "cells around the round parts must be a multiple of 8 (the O-grid is built from quarters), got {}",
+                self.n_around
+            ));
+        }
+        if self.n_thickness.is_multiple_of(2) || self.n_thickness > 201 {
+            return Err(format!(
+                "cells across the thickness must be odd (a cell centre on the midplane) and at most 201, got {}",
+                self.n_thickness
+            ));
+        }
+        for (name, v) in [
+            ("dx", self.dx),
+            ("dy", self.dy),
+            ("dz_chamber", self.dz_chamber),
+        ] {
+            if !(v.is_finite() && (0.05..=100.0).contains(&v)) {
+                return Err(format!(
+                    "in-plane/chamber cell size {name} must be in 0.05..100 mm, got {v}"
+                ));
+            }
+        }
+        if self.n_ring == 0 || self.n_along_sprue_nozzle < 2 {
+            return Err("the O-grid ring and the sprue need at least 1 and 2 cells".into());
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

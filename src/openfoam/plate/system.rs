@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use super::{
-    banner, dictionary, write, PlateError, Setup, MAX_ALPHA_CO, MAX_CO, MAX_STRAIN_PER_SUBSTEP,
-    OUTER_TOLERANCE, SOLVER,
+    banner, dictionary, write, PlateError, Setup, MAX_ALPHA_CO, MAX_CO, MAX_ORIENTATION_COURANT,
+    MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, SOLVER,
 };
 use crate::model::ModelSpec;
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
@@ -50,11 +50,13 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
         sets_text.push_str("                );\n            }\n");
     }
     sets_text.push_str("        )");
-    let fiber_fo = |spec: &ModelSpec, field: &str| {
-        let mut object = FiberOrientation::new(vec![lib.clone()], field, *spec);
-        object.projection = true;
-        object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
-        object.to_dict().before(
+    let fiber_fo =
+        |spec: &ModelSpec, field: &str| {
+            let mut object = FiberOrientation::new(vec![lib.clone()], field, *spec);
+            object.projection = true;
+            object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
+            object.max_courant = Some(MAX_ORIENTATION_COURANT);
+            object.to_dict().before(
             "maxStrainPerSubstep",
             Dict::new().comment(
                 "|L| dt reaches 0.5..3 at the flow's Courant-limited step: one Euler step\n\
@@ -63,7 +65,15 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
                  = 8e-6; 0.05 doubled the cost of a step with four models).",
             ),
         )
-    };
+        .before(
+            "maxCourant",
+            Dict::new().comment(
+                "The flow's step is Courant-limited at maxCo 10 (creeping flow); the\n\
+                 orientation is advanced in cycles of at most Courant number 2 with the\n\
+                 flow frozen (without: up to 0.035 off in A at CT1).",
+            ),
+        )
+        };
     let mut functions = Dict::new().sub("fiberOrientation1", fiber_fo(spec, "A"));
     for (field, s) in passive_specs {
         // Same flow, orientation not fed back (the flow sees only A).
@@ -123,7 +133,8 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
         .comment("The plugin, at the top level so the fvOption type is known.")
         .entry("libs", Value::list([Value::string(lib.clone())]))
         .blank()
-        .entry("startFrom", Value::word("startTime"))
+        .comment("A stopped run continues from its latest written time.")
+        .entry("startFrom", Value::word("latestTime"))
         .entry("startTime", 0)
         .entry("stopAt", Value::word("endTime"))
         .entry("endTime", end_time)
@@ -146,6 +157,18 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
         .entry("maxCo", MAX_CO)
         .entry("maxAlphaCo", MAX_ALPHA_CO)
         .entry("maxDeltaT", fill_time / 200.0)
+        .blank()
+        .comment(
+            "Time per part of the solver in <time>/uniform/profiling (scripts/plate-profile.sh).",
+        )
+        .sub(
+            "profiling",
+            Dict::new()
+                .entry("active", Value::word("true"))
+                .entry("cpuInfo", Value::word("false"))
+                .entry("memInfo", Value::word("false"))
+                .entry("sysInfo", Value::word("false")),
+        )
         .blank()
         .sub("functions", functions);
     write(
