@@ -11,10 +11,15 @@
 //! volume_fraction = 0.1      # needed for ci = "auto" | "bay" | "pt" and the viscosity
 //!
 //! [model]
-//! name = "ard-rsc"           # "jeffery" | "ft" | "rsc" | "ard-rsc"
-//! ci = 0.0038                # number, or "auto" | "bay" | "pt" (ft, rsc)
+//! name = "ard-rsc"           # "jeffery" | "ft" | "rsc" | "ard-rsc" | "mrd" | "iard-rpr" | "pard-rpr"
+//! ci = 0.0038                # number, or "auto" | "bay" | "pt" (ft, rsc, mrd, iard-rpr, pard-rpr)
 //! kappa = 0.5275             # (rsc, ard-rsc)
 //! b = [8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14]   # (ard-rsc)
+//! # d = [1.0, 0.4796, 0.0120] # (mrd) D1, D2, D3
+//! # cm = 0.9977              # (iard-rpr) C_M
+//! # omega = 0.9              # (pard-rpr) Omega
+//! # alpha = 0.0              # (iard-rpr, pard-rpr) RPR, default 0
+//! # beta = 0.0               # (iard-rpr, pard-rpr) RPR in s, default 0
 //!
 //! [closure]
 //! name = "ibof5"             # "ibof5" | "hybrid" | "quadratic" | "linear" | "orw3"
@@ -90,6 +95,54 @@ pub struct ModelParams {
     pub kappa: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub b: Option<[f64; 5]>,
+    /// MRD's `D1, D2, D3`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d: Option<[f64; 3]>,
+    /// iARD's `C_M`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cm: Option<f64>,
+    /// pARD's `Omega`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+    /// RPR's `alpha` (iard-rpr, pard-rpr; 0 when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    /// RPR's `beta` in s (iard-rpr, pard-rpr; 0 when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+}
+
+impl ModelParams {
+    /// Only the name; every parameter unset.
+    pub fn named(name: ModelKind) -> ModelParams {
+        ModelParams {
+            name,
+            ci: None,
+            kappa: None,
+            b: None,
+            d: None,
+            cm: None,
+            omega: None,
+            alpha: None,
+            beta: None,
+        }
+    }
+
+    /// The entries of `spec` that its model uses (C_I as a number).
+    pub fn from_spec(spec: &ModelSpec) -> ModelParams {
+        let k = spec.kind;
+        ModelParams {
+            name: k,
+            ci: k.uses_ci().then_some(CiParam::Value(spec.ci)),
+            kappa: k.uses_kappa().then_some(spec.kappa),
+            b: k.uses_b().then_some(spec.b),
+            d: k.uses_d().then_some(spec.d),
+            cm: k.uses_cm().then_some(spec.cm),
+            omega: k.uses_omega().then_some(spec.omega),
+            alpha: k.uses_rpr().then_some(spec.alpha),
+            beta: k.uses_rpr().then_some(spec.beta),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -198,12 +251,8 @@ impl Params {
     pub fn model_spec(&self) -> Result<ModelSpec, (String, String)> {
         let kind = self.model.name;
         let r = self.fiber.aspect_ratio;
-        if !(r.is_finite() && r >= 1.0) {
-            return Err((
-                "fiber.aspect_ratio".into(),
-                format!("must be >= 1, got {r}"),
-            ));
-        }
+        crate::limits::aspect_ratio("aspect_ratio", r)
+            .map_err(|m| ("fiber.aspect_ratio".to_string(), m))?;
         if let Some(phi) = self.fiber.volume_fraction {
             if !(phi > 0.0 && phi < crate::material::PHI_MAX_HEXAGONAL) {
                 return Err((
@@ -221,6 +270,9 @@ impl Params {
         } else {
             0.0
         };
+        if kind.uses_ci() {
+            crate::limits::ci("ci", ci).map_err(|m| ("model.ci".to_string(), m))?;
+        }
         let kappa = if kind.uses_kappa() {
             self.model.kappa.ok_or_else(|| {
                 (
@@ -241,19 +293,62 @@ impl Params {
         } else {
             [0.0; 5]
         };
-        let spec = ModelSpec {
-            kind,
-            aspect_ratio: self.fiber.equivalent.apply(r),
+        if kind.uses_b() {
+            crate::limits::ard_b("b", &b).map_err(|m| ("model.b".to_string(), m))?;
+        }
+        let need = |v: Option<f64>, uses: bool, key: &str, what: &str| match (v, uses) {
+            (Some(v), true) => Ok(Some(v)),
+            (None, true) => Err((
+                format!("model.{key}"),
+                format!("model '{kind}' needs {key} ({what})"),
+            )),
+            (_, false) => Ok(None),
+        };
+        let d = if kind.uses_d() {
+            self.model.d.ok_or_else(|| {
+                (
+                    "model.d".to_string(),
+                    format!("model '{kind}' needs d = [D1, D2, D3]"),
+                )
+            })?
+        } else {
+            [1.0; 3]
+        };
+        let cm = need(self.model.cm, kind.uses_cm(), "cm", "C_M in [0, 1]")?;
+        let omega = need(
+            self.model.omega,
+            kind.uses_omega(),
+            "omega",
+            "Omega in [0, 1]",
+        )?;
+        let mut spec = ModelSpec {
             ci,
             kappa,
             b,
+            d,
+            ..ModelSpec::new(kind, self.fiber.equivalent.apply(r))
         };
+        if let Some(cm) = cm {
+            spec.cm = cm;
+        }
+        if let Some(omega) = omega {
+            spec.omega = omega;
+        }
+        if kind.uses_rpr() {
+            spec.alpha = self.model.alpha.unwrap_or(0.0);
+            spec.beta = self.model.beta.unwrap_or(0.0);
+        }
         spec.validate().map_err(|e| {
             let field = match e {
                 crate::model::ModelError::AspectRatio(_) => "fiber.aspect_ratio",
                 crate::model::ModelError::Ci(_) => "model.ci",
                 crate::model::ModelError::Kappa(_) => "model.kappa",
                 crate::model::ModelError::B { .. } => "model.b",
+                crate::model::ModelError::D { .. } => "model.d",
+                crate::model::ModelError::Cm(_) => "model.cm",
+                crate::model::ModelError::Omega(_) => "model.omega",
+                crate::model::ModelError::Alpha(_) => "model.alpha",
+                crate::model::ModelError::Beta(_) => "model.beta",
             };
             (field.to_string(), e.to_string())
         })?;
@@ -381,6 +476,77 @@ name = "ibof5"
             .unwrap_err()
             .to_string();
         assert!(e.contains("volume fraction"), "{e}");
+    }
+
+    #[test]
+    fn new_model_families_read_their_keys() {
+        let mrd = EXAMPLE.replace(
+            "name = \"ft\"\nci = \"bay\"",
+            "name = \"mrd\"\nci = 0.0198\nd = [1.0, 0.4796, 0.0120]",
+        );
+        let s = Params::parse(&mrd, Path::new("p.toml"))
+            .unwrap()
+            .model_spec()
+            .unwrap();
+        assert_eq!(
+            (s.kind, s.ci, s.d),
+            (ModelKind::Mrd, 0.0198, [1.0, 0.4796, 0.012])
+        );
+        let e = Params::parse(
+            &mrd.replace("d = [1.0, 0.4796, 0.0120]", ""),
+            Path::new("p.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("model.d"), "{e}");
+        let e = Params::parse(&mrd.replace("0.4796", "-0.4796"), Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("model.d") && e.contains("D2"), "{e}");
+        let iard = EXAMPLE.replace(
+            "name = \"ft\"",
+            "name = \"iard-rpr\"\ncm = 0.9977\nalpha = 0.5\nbeta = 0.1",
+        );
+        let s = Params::parse(&iard, Path::new("p.toml"))
+            .unwrap()
+            .model_spec()
+            .unwrap();
+        assert_eq!((s.cm, s.alpha, s.beta), (0.9977, 0.5, 0.1));
+        assert!((s.ci - 0.0038).abs() < 5e-5, "C_I from Bay");
+        let e = Params::parse(
+            &iard.replace("alpha = 0.5", "alpha = 1.5"),
+            Path::new("p.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("model.alpha"), "{e}");
+        let e = Params::parse(&iard.replace("cm = 0.9977\n", ""), Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("model.cm"), "{e}");
+        let pard = EXAMPLE.replace("name = \"ft\"", "name = \"pard-rpr\"\nomega = 0.9");
+        let s = Params::parse(&pard, Path::new("p.toml"))
+            .unwrap()
+            .model_spec()
+            .unwrap();
+        // alpha and beta default to 0 (no RPR).
+        assert_eq!((s.omega, s.alpha, s.beta), (0.9, 0.0, 0.0));
+        let e = Params::parse(
+            &pard.replace("omega = 0.9", "omega = 2"),
+            Path::new("p.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("model.omega"), "{e}");
+        // from_spec writes what the model uses and reads back to the same spec.
+        let p = Params::parse(&iard, Path::new("p.toml")).unwrap();
+        let spec = p.model_spec().unwrap();
+        let q = Params {
+            model: ModelParams::from_spec(&spec),
+            ..p.clone()
+        };
+        assert_eq!(q.model_spec().unwrap(), spec);
+        assert!(q.model.d.is_none() && q.model.kappa.is_none());
     }
 
     #[test]

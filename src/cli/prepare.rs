@@ -24,7 +24,15 @@ pub enum PrepareCase {
     /// The paper's injection-moulded plate with sprue, nozzle and screw chamber
     /// (Sect. 3.3.2): interFoam (VOF) filling with the plugin.
     Plate(prepare_plate::PlateArgs),
+    /// The centre-gated disk (Bay & Tucker 1992): a wedge with a frozen Hele-Shaw flow,
+    /// run to the steady orientation with scalarTransportFoam and the plugin.
+    #[command(after_long_help = DISK_HELP)]
+    Disk(prepare_disk::DiskArgs),
 }
+
+#[path = "prepare_disk.rs"]
+mod prepare_disk;
+use prepare_disk::DISK_HELP;
 
 #[path = "prepare_plate.rs"]
 mod prepare_plate;
@@ -41,10 +49,10 @@ pub struct CuboidArgs {
     #[arg(long)]
     pub force: bool,
     /// Cells along x1 (shear gradient), x2 (flow), x3.
-    #[arg(long, default_value = "8,10,10")]
+    #[arg(long, default_value = "8,10,10", allow_hyphen_values = true)]
     pub cells: String,
     /// Edge lengths in m 'L1,L2,L3'. [default: 1.75 mm per cell]
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size: Option<String>,
     /// End time in s (a whole number of steps).
     #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
@@ -73,6 +81,10 @@ pub struct CuboidArgs {
     /// (crosscheck integrates with the same setting).
     #[arg(long, default_value = "on")]
     pub projection: OnOff,
+    /// The plugin's RK4 sub-steps of the orientation source, at most this strain dt|L|
+    /// each (maxStrainPerSubstep; 0: off, the paper's one explicit Euler step per dt).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub max_strain_per_substep: f64,
     /// writeFormat of the results: ascii or binary.
     #[arg(long, default_value = "ascii")]
     pub format: WriteFormat,
@@ -105,11 +117,30 @@ pub fn run(args: PrepareArgs) -> Result<()> {
     match args.case {
         PrepareCase::Cuboid(a) => cuboid(a),
         PrepareCase::Plate(a) => prepare_plate::run(a),
+        PrepareCase::Disk(a) => prepare_disk::run(a),
     }
 }
 
+/// Bounds of `--cells` (the paper's cuboid has 8 x 10 x 10).
+const MAX_CELLS_PER_AXIS: i64 = 10_000;
+const MAX_CELLS: usize = 10_000_000;
+
 fn cuboid(a: CuboidArgs) -> Result<()> {
-    let cells: [usize; 3] = parse_list(&a.cells, "--cells")?;
+    let signed: [i64; 3] = parse_list(&a.cells, "--cells")?;
+    if let Some(i) = signed
+        .iter()
+        .position(|&n| !(1..=MAX_CELLS_PER_AXIS).contains(&n))
+    {
+        bail!(
+            "--cells: item {} is {}, must be a whole number in 1..={MAX_CELLS_PER_AXIS}",
+            i + 1,
+            signed[i]
+        );
+    }
+    let cells: [usize; 3] = signed.map(|n| n as usize);
+    if cells.iter().product::<usize>() > MAX_CELLS {
+        bail!("--cells: {cells:?} is more than {MAX_CELLS} cells");
+    }
     let size: [f64; 3] = match &a.size {
         Some(s) => parse_list(s, "--size")?,
         // (in mm first: 50 * 1.75 / 1000 prints as 0.0875)
@@ -150,6 +181,7 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         nu_matrix: a.nu,
         nu_implicit: a.nu_implicit,
         projection: a.projection == OnOff::On,
+        max_strain_per_substep: a.max_strain_per_substep,
         a0: source
             .params
             .initial
@@ -186,14 +218,19 @@ fn cuboid(a: CuboidArgs) -> Result<()> {
         s.spec.aspect_ratio,
         s.equivalent,
         s.geometric_aspect_ratio,
-        match s.spec.kind {
-            k if k.uses_b() => format!("kappa {}, b {:?}", s.spec.kappa, s.spec.b),
-            k if k.uses_kappa() => format!("C_I {}, kappa {}", s.spec.ci, s.spec.kappa),
-            k if k.uses_ci() => format!("C_I {}", s.spec.ci),
-            _ => "no parameters".into(),
-        },
+        s.spec.parameter_summary(),
         if spec.projection { "on" } else { "off" }
     );
+    if spec.max_strain_per_substep > 0.0 {
+        eprintln!(
+            "  RK4 sub-steps of the source: maxStrainPerSubstep {} ({} sub-steps per step at shear rate {})",
+            spec.max_strain_per_substep,
+            ((spec.dt * spec.shear_rate / spec.max_strain_per_substep) * (1.0 - 1e-9))
+                .ceil()
+                .max(1.0),
+            spec.shear_rate
+        );
+    }
     eprintln!(
         "  viscosity {}: nu_M {} m2/s, implicit nu {} m2/s{}; shear rate {} 1/s",
         spec.viscosity.name(),

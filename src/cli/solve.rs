@@ -18,10 +18,11 @@ use std::path::{Path, PathBuf};
 #[derive(Args, Debug)]
 #[command(after_long_help = SOLVE_HELP)]
 pub struct SolveArgs {
-    /// Orientation model: jeffery, ft (Folgar-Tucker), rsc, ard-rsc.
+    /// Orientation model: jeffery, ft (Folgar-Tucker), rsc, ard-rsc, mrd (Moldflow's
+    /// rotary diffusion), iard-rpr, pard-rpr.
     #[arg(long)]
     pub model: Option<ModelKind>,
-    /// Interaction coefficient C_I (ft, rsc): a number, or a correlation evaluated at the
+    /// Interaction coefficient C_I (ft, rsc, mrd, iard-rpr, pard-rpr): a number, or a correlation evaluated at the
     /// geometric aspect ratio and --volume-fraction: auto (Advani's rule), bay, pt.
     /// [default: auto]
     #[arg(long, allow_hyphen_values = true)]
@@ -32,6 +33,22 @@ pub struct SolveArgs {
     /// ARD coefficients 'b1,b2,b3,b4,b5' (ard-rsc), C = b1 I + b2 A + b3 A.A + b4/gd D + b5/gd^2 D.D.
     #[arg(long, allow_hyphen_values = true)]
     pub b: Option<String>,
+    /// MRD anisotropy factors 'D1,D2,D3' (>= 0; mrd), C = C_I (D1 e1e1 + D2 e2e2 + D3 e3e3)
+    /// in the principal axes of A (eigenvalues descending).
+    #[arg(long, allow_hyphen_values = true)]
+    pub d: Option<String>,
+    /// iARD coefficient C_M in [0, 1] (iard-rpr), C = C_I (I - C_M D.D/||D.D||).
+    #[arg(long, allow_hyphen_values = true)]
+    pub cm: Option<f64>,
+    /// pARD coefficient Omega in [0, 1] (pard-rpr), C = C_I (e1e1 + Omega e2e2 + (1-Omega) e3e3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub omega: Option<f64>,
+    /// RPR coefficient alpha in [0, 1) (iard-rpr, pard-rpr). [default: 0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub alpha: Option<f64>,
+    /// RPR coefficient beta >= 0 in s (iard-rpr, pard-rpr). [default: 0]
+    #[arg(long, allow_hyphen_values = true)]
+    pub beta: Option<f64>,
     /// Geometric fiber aspect ratio l/d.
     #[arg(long, allow_hyphen_values = true)]
     pub aspect_ratio: Option<f64>,
@@ -126,13 +143,18 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
         Some(p) => Some(Params::load(p)?),
         None => None,
     };
+    let params_path = args.params.clone().unwrap_or_default();
+    let from_file = |table: &str, key: &str| format!("{}: [{table}] {key}", params_path.display());
     let model_name = match (args.model, &file) {
         (Some(m), _) => m,
         (None, Some(f)) => f.model.name,
         (None, None) => bail!("--model is required (or --params FILE)"),
     };
     let aspect_ratio = match (args.aspect_ratio, &file) {
-        (Some(r), _) => r,
+        (Some(r), _) => {
+            foamfit::limits::aspect_ratio("--aspect-ratio", r).map_err(anyhow::Error::msg)?;
+            r
+        }
         (None, Some(f)) => f.fiber.aspect_ratio,
         (None, None) => bail!("--aspect-ratio is required (or --params FILE)"),
     };
@@ -155,16 +177,15 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
     let same_model = file.as_ref().is_some_and(|f| f.model.name == model_name);
     let mut model = match (&file, same_model) {
         (Some(f), true) => f.model.clone(),
-        _ => ModelParams {
-            name: model_name,
-            ci: None,
-            kappa: None,
-            b: None,
-        },
+        _ => ModelParams::named(model_name),
     };
     model.name = model_name;
     if let Some(ci) = &args.ci {
-        model.ci = Some(parse_ci_arg(ci).map_err(|e| anyhow::anyhow!("--ci: {e}"))?);
+        let c = parse_ci_arg(ci).map_err(|e| anyhow::anyhow!("--ci: {e}"))?;
+        if let foamfit::params::CiParam::Value(v) = c {
+            foamfit::limits::ci("--ci", v).map_err(anyhow::Error::msg)?;
+        }
+        model.ci = Some(c);
     }
     if model.ci.is_none() && model_name.uses_ci() {
         if fiber.volume_fraction.is_none() {
@@ -181,10 +202,36 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
         bail!("model '{model_name}' needs --kappa (in (0, 1])");
     }
     if let Some(b) = &args.b {
-        model.b = Some(parse_finite::<5>(b, "--b")?);
+        let b = parse_finite::<5>(b, "--b")?;
+        foamfit::limits::ard_b("--b", &b).map_err(anyhow::Error::msg)?;
+        model.b = Some(b);
     }
     if model.b.is_none() && model_name.uses_b() {
         bail!("model '{model_name}' needs --b b1,b2,b3,b4,b5");
+    }
+    if let Some(d) = &args.d {
+        model.d = Some(parse_finite::<3>(d, "--d")?);
+    }
+    if model.d.is_none() && model_name.uses_d() {
+        bail!("model '{model_name}' needs --d D1,D2,D3");
+    }
+    if let Some(cm) = args.cm {
+        model.cm = Some(cm);
+    }
+    if model.cm.is_none() && model_name.uses_cm() {
+        bail!("model '{model_name}' needs --cm (in [0, 1])");
+    }
+    if let Some(w) = args.omega {
+        model.omega = Some(w);
+    }
+    if model.omega.is_none() && model_name.uses_omega() {
+        bail!("model '{model_name}' needs --omega (in [0, 1])");
+    }
+    if let Some(a) = args.alpha {
+        model.alpha = Some(a);
+    }
+    if let Some(b) = args.beta {
+        model.beta = Some(b);
     }
     let closure = ClosureParams {
         name: args
@@ -195,15 +242,24 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
     let flow = if let Some(l) = &args.velocity_gradient {
         l.parse::<VelocityGradient>()?
     } else if let Some(g) = args.shear_rate {
-        if !g.is_finite() {
-            bail!("--shear-rate must be finite");
-        }
+        foamfit::limits::rate("--shear-rate", g).map_err(anyhow::Error::msg)?;
         VelocityGradient::simple_shear(g)
     } else if let Some(fl) = file.as_ref().and_then(|f| f.flow.as_ref()) {
         VelocityGradient::from_rows(fl.velocity_gradient)
     } else {
         VelocityGradient::simple_shear(1.0)
     };
+    let flow_source = if args.velocity_gradient.is_some() {
+        "--velocity-gradient".to_string()
+    } else {
+        from_file("flow", "velocity_gradient")
+    };
+    for (i, row) in flow.rows().iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            foamfit::limits::rate(&format!("{flow_source}: L{}{}", i + 1, j + 1), v)
+                .map_err(anyhow::Error::msg)?;
+        }
+    }
     if !args.allow_compressible {
         flow.check_traceless()
             .context("pass --allow-compressible to accept it")?;
@@ -219,17 +275,37 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
         .as_ref()
         .and_then(|f| f.solver.clone())
         .unwrap_or_default();
+    // Where a solver setting came from, for messages: the flag, or the file and key.
+    let source = |flag: &str, given: bool, key: &str| {
+        if given {
+            flag.to_string()
+        } else {
+            from_file("solver", key)
+        }
+    };
     let t_end = args.t_end.or(solver.t_end).context("--t-end is required")?;
+    let t_end_src = source("--t-end", args.t_end.is_some(), "t_end");
     if !(t_end.is_finite() && t_end > 0.0) {
-        bail!("--t-end must be > 0, got {t_end}");
+        bail!("{t_end_src} must be > 0, got {t_end}");
     }
     let output_interval = args
         .output_interval
         .or(solver.output_interval)
         .unwrap_or(t_end / 1000.0);
+    let interval_src = if args.output_interval.is_none() && solver.output_interval.is_none() {
+        format!("the default output interval (t_end/1000 of {t_end_src})")
+    } else {
+        source(
+            "--output-interval",
+            args.output_interval.is_some(),
+            "output_interval",
+        )
+    };
     if !(output_interval.is_finite() && output_interval > 0.0) {
-        bail!("--output-interval must be > 0, got {output_interval}");
+        bail!("{interval_src} must be > 0, got {output_interval}");
     }
+    foamfit::limits::output_times(t_end, output_interval, &interval_src)
+        .map_err(anyhow::Error::msg)?;
     let defaults = IntegratorOptions::default();
     let opts = IntegratorOptions {
         scheme: args.scheme.or(solver.scheme).unwrap_or(defaults.scheme),
@@ -240,10 +316,19 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
         ..defaults
     };
     if !(opts.dt.is_finite() && opts.dt > 0.0) {
-        bail!("--dt must be > 0, got {}", opts.dt);
+        bail!(
+            "{} must be > 0, got {}",
+            source("--dt", args.dt.is_some(), "dt"),
+            opts.dt
+        );
     }
-    if !(opts.rtol > 0.0 && opts.atol > 0.0) {
-        bail!("--rtol and --atol must be > 0");
+    for (flag, given, key, v) in [
+        ("--rtol", args.rtol.is_some(), "rtol", opts.rtol),
+        ("--atol", args.atol.is_some(), "atol", opts.atol),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{} must be > 0, got {v}", source(flag, given, key));
+        }
     }
     let params = Params {
         format: FORMAT,
@@ -292,19 +377,12 @@ pub fn write_csv(w: &mut dyn Write, tr: &Trajectory) -> std::io::Result<()> {
 
 pub fn run(args: SolveArgs) -> Result<()> {
     let r = resolve(&args)?;
-    // Refuse a bad plot name before solving, so no output is written for nothing.
-    if let Some(plot) = &args.plot {
-        let ext = plot
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        if !matches!(ext.as_deref(), Some("png") | Some("svg")) {
-            bail!(
-                "--plot {}: the extension must be .png or .svg",
-                plot.display()
-            );
-        }
-    }
+    // Refuse a bad output before solving, so nothing is written for nothing.
+    use super::outputs::{check_all, Kind};
+    check_all(&[
+        ("--out", args.out.as_deref(), Kind::File),
+        ("--plot", args.plot.as_deref(), Kind::Plot),
+    ])?;
     let spec = r
         .params
         .model_spec()
@@ -317,12 +395,10 @@ pub fn run(args: SolveArgs) -> Result<()> {
         s => format!("{s} (dt {})", r.opts.dt),
     };
     eprintln!(
-        "foamfit solve: model {} (aspect ratio {:.4}, C_I {:.4e}, kappa {}, b {:?}), closure {}, {}, L = {} , shear rate {:.4} 1/s, t_end {} s",
+        "foamfit solve: model {} (aspect ratio {:.4}, {}), closure {}, {}, L = {} , shear rate {:.4} 1/s, t_end {} s",
         spec.kind,
         spec.aspect_ratio,
-        spec.ci,
-        spec.kappa,
-        spec.b,
+        spec.parameter_summary(),
         r.params.closure.name,
         scheme,
         r.flow,

@@ -152,6 +152,9 @@ pub struct CuboidSpec {
     pub nu_implicit: Option<f64>,
     /// The plugin's projection onto physical states after each step.
     pub projection: bool,
+    /// The plugin's `maxStrainPerSubstep`: RK4 sub-steps of the source of at most this
+    /// strain `dt |L|` each (0: off, one explicit Euler step per `dt`).
+    pub max_strain_per_substep: f64,
     /// Initial orientation (A11, A12, A13, A22, A23, A33).
     pub a0: [f64; 6],
     pub format: WriteFormat,
@@ -178,6 +181,7 @@ impl CuboidSpec {
             nu_matrix: DEFAULT_NU,
             nu_implicit: None,
             projection: true,
+            max_strain_per_substep: 0.0,
             a0: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             format: WriteFormat::Ascii,
             compress: false,
@@ -248,6 +252,12 @@ impl CuboidSpec {
             if !(nu.is_finite() && nu > 0.0) {
                 return bad(format!("implicit viscosity must be > 0, got {nu}"));
             }
+        }
+        if !(self.max_strain_per_substep.is_finite() && self.max_strain_per_substep >= 0.0) {
+            return bad(format!(
+                "max strain per substep must be >= 0 (0: off), got {}",
+                self.max_strain_per_substep
+            ));
         }
         if self.a0.iter().any(|x| !x.is_finite()) {
             return bad("initial orientation must be finite".into());
@@ -369,7 +379,7 @@ pub fn find_plugin_library() -> Result<PathBuf, CaseError> {
 }
 
 /// The model as the plugin takes it, checked for what the plugin supports.
-fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
+pub(crate) fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     let spec = params
         .model_spec()
         .map_err(|(f, m)| CaseError::Params(format!("{f}: {m}")))?;
@@ -382,8 +392,6 @@ fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     Ok(spec)
 }
 
-/// The plugin's model name (the table is [`super::plugin::model_name`]).
-pub use super::plugin::model_name as plugin_model_name;
 
 fn header_banner(what: &str) -> String {
     format!(
@@ -633,7 +641,10 @@ fn control_dict(
     };
     let mut object = FiberOrientation::new(vec![lib.clone()], "A", *model);
     object.projection = spec.projection;
-    let fo = object
+    if spec.max_strain_per_substep > 0.0 {
+        object.max_strain_per_substep = Some(spec.max_strain_per_substep);
+    }
+    let mut fo = object
         .to_dict()
         .before("field", Dict::new().blank())
         .before(
@@ -658,6 +669,15 @@ fn control_dict(
                  step); foamfit crosscheck integrates with the same setting (--project).",
             ),
         );
+    if object.substeps() {
+        fo = fo.before(
+            "maxStrainPerSubstep",
+            Dict::new().comment(
+                "RK4 sub-steps of the source, at most this strain dt|L| each\n\
+                 (--max-strain-per-substep; foamfit crosscheck then checks against dopri5)",
+            ),
+        );
+    }
     let n_steps = spec.n_steps();
     let end_time = n_steps as f64 * spec.dt;
     let body = Dict::new()

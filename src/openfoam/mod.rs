@@ -13,12 +13,15 @@
 pub mod case;
 pub mod crosscheck;
 pub mod dict;
+pub mod disk;
+pub mod disk_check;
 pub mod error;
 pub mod field;
 pub mod parse;
 pub mod plate;
 pub mod plugin;
 pub mod run;
+pub mod run_record;
 
 pub use error::{FoamError, Loc};
 pub use field::{

@@ -23,7 +23,7 @@ use crate::thermoset::{CastroMacosko, KamalSourour};
 
 /// The plugin's model names: (kind, the name foamfit writes, every spelling the plugin
 /// accepts, lower case; `fiberOrientationModel::modelTypeFromName`).
-const MODEL_NAMES: [(ModelKind, &str, &[&str]); 4] = [
+const MODEL_NAMES: [(ModelKind, &str, &[&str]); 7] = [
     (ModelKind::Jeffery, "Jeffery", &["jeffery"]),
     (
         ModelKind::FolgarTucker,
@@ -35,6 +35,17 @@ const MODEL_NAMES: [(ModelKind, &str, &[&str]); 4] = [
         ModelKind::ArdRsc,
         "ARD-RSC",
         &["ard-rsc", "ardrsc", "ard_rsc"],
+    ),
+    (ModelKind::Mrd, "MRD", &["mrd"]),
+    (
+        ModelKind::IardRpr,
+        "iARD-RPR",
+        &["iard-rpr", "iardrpr", "iard_rpr"],
+    ),
+    (
+        ModelKind::PardRpr,
+        "pARD-RPR",
+        &["pard-rpr", "pardrpr", "pard_rpr"],
     ),
 ];
 
@@ -211,8 +222,8 @@ impl FiberOrientation {
         self.max_strain_per_substep.unwrap_or(0.0) > 0.0
     }
 
-    /// `type libs field U phi model aspectRatio [CI] [kappa] [b] projection
-    /// [maxStrainPerSubstep] [maxCourant]`.
+    /// `type libs field U phi model aspectRatio [CI] [kappa] [b] [D] [CM] [Omega]
+    /// [alpha beta] projection [maxStrainPerSubstep] [maxCourant]`.
     pub fn to_dict(&self) -> Dict {
         let m = &self.model;
         let mut d = Dict::new().entry("type", Value::word("fiberOrientation"));
@@ -233,6 +244,19 @@ impl FiberOrientation {
         }
         if m.kind.uses_b() {
             d.push_entry("b", Value::list(m.b));
+        }
+        if m.kind.uses_d() {
+            d.push_entry("D", Value::list(m.d));
+        }
+        if m.kind.uses_cm() {
+            d.push_entry("CM", m.cm);
+        }
+        if m.kind.uses_omega() {
+            d.push_entry("Omega", m.omega);
+        }
+        if m.kind.uses_rpr() {
+            d.push_entry("alpha", m.alpha);
+            d.push_entry("beta", m.beta);
         }
         d.push_entry(
             "projection",
@@ -276,13 +300,28 @@ impl FiberOrientation {
         } else {
             [0.0; 5]
         };
-        let model = ModelSpec {
-            kind,
-            aspect_ratio,
+        let mut model = ModelSpec {
             ci,
             kappa,
             b,
+            ..ModelSpec::new(kind, aspect_ratio)
         };
+        if kind.uses_d() {
+            let v = numbers(d, "D").ok_or_else(|| bad("no 'D'"))?;
+            model.d = <[f64; 3]>::try_from(v.as_slice())
+                .map_err(|_| bad(format!("'D' has {} numbers, 3 expected", v.len())))?;
+        }
+        if kind.uses_cm() {
+            model.cm = number(d, "CM")?;
+        }
+        if kind.uses_omega() {
+            model.omega = number(d, "Omega")?;
+        }
+        if kind.uses_rpr() {
+            // `lookupOrDefault` in the plugin: 0 when absent.
+            model.alpha = d.get_f64("alpha").unwrap_or(0.0);
+            model.beta = d.get_f64("beta").unwrap_or(0.0);
+        }
         model.validate().map_err(|e| bad(e.to_string()))?;
         Ok(FiberOrientation {
             libs: words(d, "libs").unwrap_or_default(),
