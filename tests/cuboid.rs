@@ -431,20 +431,36 @@ fn prepare_refuses_an_existing_dir_without_force() {
     assert!(fs::read_to_string(dir.join("system/controlDict"))
         .unwrap()
         .contains("endTime         1;"));
+    // The user's file is in the way even with --force: refused, and named.
+    let o = prepare_with_plugin(plugin.path(), &dir, &["--end-time", "2", "--force"]);
+    let e = stderr(&o);
+    assert!(!o.status.success(), "{e}");
+    assert!(
+        e.contains("neither foamfit nor OpenFOAM wrote: marker"),
+        "{e}"
+    );
+    assert!(dir.join("marker").exists(), "nothing touched");
+    // What a run leaves (a time directory, logs) does not stand in the way.
+    fs::remove_file(dir.join("marker")).unwrap();
+    fs::create_dir_all(dir.join("0.5")).unwrap();
+    fs::write(dir.join("0.5/A"), "x").unwrap();
+    fs::write(dir.join("log.pimpleFoam"), "x").unwrap();
     let o = prepare_with_plugin(plugin.path(), &dir, &["--end-time", "2", "--force"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!dir.join("marker").exists(), "replaced");
+    assert!(!dir.join("0.5").exists(), "replaced");
     assert!(fs::read_to_string(dir.join("system/controlDict"))
         .unwrap()
         .contains("endTime         2;"));
-    // A directory that is not a case is not replaced even with --force.
+    // A directory foamfit did not write is not replaced even with --force, even when it
+    // looks like an OpenFOAM case.
     let other = tmp.path().join("notes");
-    fs::create_dir(&other).unwrap();
+    fs::create_dir_all(other.join("system")).unwrap();
+    fs::write(other.join("system/controlDict"), "x").unwrap();
     fs::write(other.join("keep.txt"), "x").unwrap();
     let o = prepare_with_plugin(plugin.path(), &other, &["--force"]);
     assert!(!o.status.success());
     assert!(
-        stderr(&o).contains("not an OpenFOAM case"),
+        stderr(&o).contains("was not written by foamfit"),
         "{}",
         stderr(&o)
     );

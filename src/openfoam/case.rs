@@ -41,6 +41,7 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
+use super::case_dir::{write_case_dir, CaseDirError};
 use super::dict::{Dict, FoamFileWriter, Value};
 use super::error::FoamError;
 use super::plugin::{AnisotropicViscosity, FiberOrientation, MatrixViscosity};
@@ -327,10 +328,10 @@ pub struct CaseSummary {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
-    #[error("{}: exists; pass --force to replace it", .0.display())]
-    Exists(PathBuf),
-    #[error("{}: exists and is not an OpenFOAM case (no system/controlDict) nor empty; refusing to replace it even with --force", .0.display())]
-    NotACase(PathBuf),
+    /// The case directory's policy refused (exists without --force, not foamfit's, a
+    /// user's files in it) or failed ([`super::case_dir`]).
+    #[error(transparent)]
+    Dir(#[from] CaseDirError),
     #[error("the plugin library {} does not exist: build it with scripts/build-plugin.sh (or point {PLUGIN_DIR_ENV} at the folder holding lib/{PLUGIN_LIBRARY})", .0.display())]
     PluginMissing(PathBuf),
     #[error("parameters: {0}")]
@@ -392,7 +393,6 @@ pub(crate) fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     Ok(spec)
 }
 
-
 fn header_banner(what: &str) -> String {
     format!(
         "foamfit {}: simple-shear cuboid (paper Sect. 3.3.1)\n{what}\nWritten by `foamfit prepare cuboid`; regenerate rather than edit.",
@@ -407,10 +407,9 @@ fn file(class: &str, location: &str, object: &str, what: &str, body: Dict) -> Fo
         .body(body)
 }
 
-/// Writes the cuboid case into `dir`. An existing `dir` is replaced only with `force`,
-/// and only if it is empty or an OpenFOAM case (has `system/controlDict`). The case is
-/// written into a temporary sibling directory first and renamed into place, so a failure
-/// leaves any existing case untouched.
+/// Writes the cuboid case into `dir` under the case-directory policy
+/// ([`super::case_dir`]: built beside and renamed into place; an existing case replaced
+/// only with `force` and only if foamfit wrote it and nothing of a user's is in it).
 pub fn write_cuboid(
     dir: &Path,
     spec: &CuboidSpec,
@@ -428,48 +427,14 @@ pub fn write_cuboid(
             "fiber.volume_fraction: the anisotropic viscosity (eq. 11) needs it".into(),
         ));
     }
-    let mut replaced = false;
-    if dir.exists() {
-        if !force {
-            return Err(CaseError::Exists(dir.to_path_buf()));
-        }
-        let is_case = dir.join("system").join("controlDict").is_file();
-        let is_empty = dir.is_dir() && fs::read_dir(dir).map_err(io_err(dir))?.next().is_none();
-        if !(is_case || is_empty) {
-            return Err(CaseError::NotACase(dir.to_path_buf()));
-        }
-        replaced = true;
-    }
-
-    // Build beside the target, then swap.
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| CaseError::Settings(format!("{}: not a directory name", dir.display())))?;
-    fs::create_dir_all(&parent).map_err(io_err(&parent))?;
-    let tmp = parent.join(format!(".{name}.foamfit-tmp-{}", std::process::id()));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
-    }
-    let result = write_cuboid_files(&tmp, spec, source, &model);
-    let files = match result {
-        Ok(f) => f,
-        Err(e) => {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(e);
-        }
-    };
-    if replaced {
-        if let Err(e) = fs::remove_dir_all(dir) {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-    }
-    fs::rename(&tmp, dir).map_err(io_err(dir))?;
+    let mut files = Vec::new();
+    let replaced = write_case_dir(dir, force, |root| {
+        files = write_cuboid_files(root, spec, source, &model)?
+            .into_iter()
+            .filter_map(|p| p.strip_prefix(root).ok().map(|r| dir.join(r)))
+            .collect();
+        Ok::<(), CaseError>(())
+    })?;
     let nu_implicit = implicit_viscosity(spec, params);
     Ok(CaseSummary {
         dir: dir.to_path_buf(),
@@ -482,10 +447,7 @@ pub fn write_cuboid(
         n_steps: spec.n_steps(),
         params_sha256: source.sha256(),
         replaced,
-        files: files
-            .into_iter()
-            .filter_map(|p| p.strip_prefix(&tmp).ok().map(|r| dir.join(r)))
-            .collect(),
+        files,
     })
 }
 
@@ -1064,17 +1026,17 @@ mod tests {
         // Existing: refused, then replaced with force.
         assert!(matches!(
             write_cuboid(&dir, &spec, &source(), false),
-            Err(CaseError::Exists(_))
+            Err(CaseError::Dir(CaseDirError::Exists(_)))
         ));
         let s = write_cuboid(&dir, &spec, &source(), true).unwrap();
         assert!(s.replaced);
-        // Not a case: refused even with force.
+        // Not foamfit's: refused even with force.
         let other = tmp.path().join("other");
         fs::create_dir(&other).unwrap();
         fs::write(other.join("notes.txt"), "keep").unwrap();
         assert!(matches!(
             write_cuboid(&other, &spec, &source(), true),
-            Err(CaseError::NotACase(_))
+            Err(CaseError::Dir(CaseDirError::NotFoamfit(_)))
         ));
         assert!(other.join("notes.txt").exists());
     }

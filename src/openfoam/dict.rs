@@ -215,6 +215,13 @@ impl Dict {
         self
     }
 
+    /// The dictionary without entry or sub-dictionary `key`.
+    pub fn without(mut self, key: &str) -> Self {
+        self.items
+            .retain(|i| !matches!(i, Item::Entry(k, _) | Item::Sub(k, _) if k == key));
+        self
+    }
+
     pub fn push_entry(&mut self, key: impl Into<String>, value: impl Into<Value>) {
         self.items.push(Item::Entry(key.into(), value.into()));
     }

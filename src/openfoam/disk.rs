@@ -39,6 +39,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::case::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT, PARAMS_COPY};
+use super::case_dir::write_case_dir;
 use super::dict::{Dict, FoamFileWriter, Value};
 use super::plugin::FiberOrientation;
 use crate::hele_shaw::HeleShaw;
@@ -315,54 +316,6 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
     }
 }
 
-/// Writes a case into a temporary sibling of `dir` with `fill` and renames it into place.
-/// An existing `dir` is replaced only with `force`, and only if it is empty or an
-/// OpenFOAM case (has `system/controlDict`); a failure leaves it untouched. Returns
-/// whether a case was replaced. (The cuboid writer's policy.)
-fn replace_case_dir(
-    dir: &Path,
-    force: bool,
-    fill: impl FnOnce(&Path) -> Result<(), CaseError>,
-) -> Result<bool, CaseError> {
-    let mut replaced = false;
-    if dir.exists() {
-        if !force {
-            return Err(CaseError::Exists(dir.to_path_buf()));
-        }
-        let is_case = dir.join("system").join("controlDict").is_file();
-        let is_empty = dir.is_dir() && fs::read_dir(dir).map_err(io_err(dir))?.next().is_none();
-        if !(is_case || is_empty) {
-            return Err(CaseError::NotACase(dir.to_path_buf()));
-        }
-        replaced = true;
-    }
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| CaseError::Settings(format!("{}: not a directory name", dir.display())))?;
-    fs::create_dir_all(&parent).map_err(io_err(&parent))?;
-    let tmp = parent.join(format!(".{name}.foamfit-tmp-{}", std::process::id()));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
-    }
-    if let Err(e) = fill(&tmp) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if replaced {
-        if let Err(e) = fs::remove_dir_all(dir) {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-    }
-    fs::rename(&tmp, dir).map_err(io_err(dir))?;
-    Ok(replaced)
-}
-
 /// Writes the disk case into `dir` (see the module documentation).
 pub fn write_disk(
     dir: &Path,
@@ -376,7 +329,7 @@ pub fn write_disk(
     }
     let model = plugin_model(&source.params)?;
     let dt = spec.time_step();
-    let replaced = replace_case_dir(dir, force, |root| write_files(root, spec, source, &model))?;
+    let replaced = write_case_dir(dir, force, |root| write_files(root, spec, source, &model))?;
     Ok(DiskSummary {
         dir: dir.to_path_buf(),
         spec: model,

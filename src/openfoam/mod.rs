@@ -7,10 +7,13 @@
 //! * [`plugin`]: the plugin's dictionaries as typed values, its model names and the
 //!   implicit-viscosity rule, shared by the case writers ([`case`], [`plate`]) and the
 //!   readers ([`crosscheck`], [`run`]);
+//! * [`case_dir`]: the one policy for writing, replacing (`--force`) and cleaning a case
+//!   directory (a manifest of what foamfit wrote; nothing of a user's is removed);
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
 //!   entry.
 
 pub mod case;
+pub mod case_dir;
 pub mod crosscheck;
 pub mod dict;
 pub mod disk;

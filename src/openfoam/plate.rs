@@ -28,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::case_dir::write_case_dir;
 use super::dict::{Dict, FoamFileWriter, Value};
 use crate::fsutil::write_atomic;
 use crate::model::ModelSpec;
@@ -84,10 +85,9 @@ pub enum PlateError {
     Material { path: PathBuf, message: String },
     #[error("parameters: {0}")]
     Params(String),
-    #[error("{}: exists and is not empty (use --force to replace an OpenFOAM case)", .0.display())]
-    Exists(PathBuf),
-    #[error("{}: exists and is not an OpenFOAM case (no system/controlDict); not replaced", .0.display())]
-    NotACase(PathBuf),
+    /// The case directory's policy ([`super::case_dir`]).
+    #[error(transparent)]
+    Dir(#[from] super::case_dir::CaseDirError),
     #[error("{0}")]
     Invalid(String),
     #[error(transparent)]
@@ -227,25 +227,6 @@ pub fn sample_sets(
         ("surface".into(), along(-0.5 * dz)),
         ("midplane".into(), along(-0.5 * h)),
     ]
-}
-
-fn prepare_dir(out: &Path, force: bool) -> Result<(), PlateError> {
-    if out.exists() {
-        let empty = fs::read_dir(out).map_err(io_err(out))?.next().is_none();
-        if !empty {
-            if !force {
-                return Err(PlateError::Exists(out.to_path_buf()));
-            }
-            if !out.join("system/controlDict").is_file() {
-                return Err(PlateError::NotACase(out.to_path_buf()));
-            }
-            fs::remove_dir_all(out).map_err(io_err(out))?;
-        }
-    }
-    for d in ["system", "constant", "0"] {
-        fs::create_dir_all(out.join(d)).map_err(io_err(out))?;
-    }
-    Ok(())
 }
 
 pub(super) fn write(w: FoamFileWriter, path: &Path) -> Result<(), PlateError> {
@@ -392,36 +373,43 @@ impl<'a> Setup<'a> {
 }
 
 /// Writes the case to `out` (which must be absent or empty, or an OpenFOAM case with
-/// `force`). Returns the record.
+/// `force`, under [`super::case_dir`]'s policy: built beside and renamed into place).
+/// Returns the record.
 pub fn write_plate_case(
     case: &PlateCase,
     out: &Path,
     force: bool,
 ) -> Result<PlateRecord, PlateError> {
     let s = Setup::new(case)?;
-    prepare_dir(out, force)?;
-    system::block_mesh_dict(&s, out)?;
-    system::control_dict(&s, out)?;
-    system::fv_schemes(&s, out)?;
-    system::fv_solution(out)?;
-    system::decompose_par_dict(out)?;
-    constant::transport_properties(&s, out)?;
-    constant::turbulence_properties(out)?;
-    constant::gravity(out)?;
-    constant::fv_options(&s, out)?;
-    fields::alpha(&s, out)?;
-    fields::velocity(&s, out)?;
-    fields::pressure(&s, out)?;
-    for name in
-        std::iter::once("A".to_string()).chain(s.passive_specs.iter().map(|(f, _)| f.clone()))
-    {
-        fields::orientation(&s, &name, out)?;
-    }
-    if let Some(th) = &case.thermal {
-        fields::temperature(&s, th, out)?;
-        fields::cure(&s, out)?;
-    }
-    write_record(&s, out)
+    let mut record = None;
+    write_case_dir(out, force, |out: &Path| {
+        for d in ["system", "constant", "0"] {
+            fs::create_dir_all(out.join(d)).map_err(io_err(out))?;
+        }
+        system::block_mesh_dict(&s, out)?;
+        system::control_dict(&s, out)?;
+        system::fv_schemes(&s, out)?;
+        system::fv_solution(out)?;
+        system::decompose_par_dict(out)?;
+        constant::transport_properties(&s, out)?;
+        constant::turbulence_properties(out)?;
+        constant::gravity(out)?;
+        constant::fv_options(&s, out)?;
+        fields::alpha(&s, out)?;
+        fields::velocity(&s, out)?;
+        fields::pressure(&s, out)?;
+        for name in
+            std::iter::once("A".to_string()).chain(s.passive_specs.iter().map(|(f, _)| f.clone()))
+        {
+            fields::orientation(&s, &name, out)?;
+        }
+        if let Some(th) = &case.thermal {
+            fields::temperature(&s, th, out)?;
+            fields::cure(&s, out)?;
+        }
+        write_record(&s, out).map(|r| record = Some(r))
+    })?;
+    record.ok_or_else(|| PlateError::Invalid("the case writer returned no record".into()))
 }
 
 /// `foamfit-plate.toml` (the record), `params.toml` and `scene.toml`.

@@ -729,20 +729,53 @@ mod tests {
 
     #[test]
     fn dictionaries_round_trip() {
-        let model = ModelSpec {
-            kind: ModelKind::ArdRsc,
-            aspect_ratio: 15.42,
-            ci: 0.0,
+        let ard = ModelSpec {
             kappa: 0.5275,
             b: [8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14],
+            ..ModelSpec::new(ModelKind::ArdRsc, 15.42)
         };
-        let mut fo = FiberOrientation::new(vec!["/x/libfoamfitFiber.so".into()], "A_ft", model);
-        fo.projection = true;
-        fo.max_strain_per_substep = Some(0.25);
-        fo.max_courant = Some(2.0);
+        let mrd = ModelSpec {
+            ci: 0.0198,
+            d: [1.0, 0.4796, 0.012],
+            ..ModelSpec::new(ModelKind::Mrd, 15.42)
+        };
+        let iard = ModelSpec {
+            ci: 0.0562,
+            cm: 0.9977,
+            alpha: 0.6,
+            beta: 0.05,
+            ..ModelSpec::new(ModelKind::IardRpr, 15.42)
+        };
+        let pard = ModelSpec {
+            ci: 0.02,
+            omega: 0.9,
+            alpha: 0.6,
+            ..ModelSpec::new(ModelKind::PardRpr, 15.42)
+        };
+        for model in [ard, mrd, iard, pard] {
+            let mut fo = FiberOrientation::new(vec!["/x/libfoamfitFiber.so".into()], "A_ft", model);
+            fo.projection = true;
+            fo.max_strain_per_substep = Some(0.25);
+            fo.max_courant = Some(2.0);
+            assert_eq!(
+                FiberOrientation::from_dict(&parse(fo.to_dict())).unwrap(),
+                fo
+            );
+        }
+        // RPR's alpha and beta are optional in the plugin (0 when absent).
+        let d = FiberOrientation::new(vec![], "A", iard)
+            .to_dict()
+            .without("alpha")
+            .without("beta");
+        let read = FiberOrientation::from_dict(&parse(d)).unwrap();
+        assert_eq!((read.model.alpha, read.model.beta), (0.0, 0.0));
+        // A missing required entry is named.
+        let d = FiberOrientation::new(vec![], "A", mrd)
+            .to_dict()
+            .without("D");
         assert_eq!(
-            FiberOrientation::from_dict(&parse(fo.to_dict())).unwrap(),
-            fo
+            FiberOrientation::from_dict(&parse(d)).unwrap_err().message,
+            "no 'D'"
         );
 
         for matrix in [

@@ -22,7 +22,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::error::FoamError;
-use super::field::{processor_dirs, read_dict, time_dirs};
+use super::field::{read_dict, time_dirs};
 use super::plugin::{read_fiber_objects, FiberObject};
 use super::run_record::{RunRecord, RunStatus};
 
@@ -66,6 +66,8 @@ pub const LOAD_FAILURES: [&str; 4] = [
 pub enum RunError {
     #[error("{}: not an OpenFOAM case (no system/controlDict)", .0.display())]
     NotACase(PathBuf),
+    #[error(transparent)]
+    CaseDir(#[from] super::case_dir::CaseDirError),
     #[error("OpenFOAM not found: {0} (install it with scripts/install-openfoam.sh)")]
     OpenFoamMissing(String),
     #[error("{}: application '{app}' is not an executable on PATH (OpenFOAM itself is installed at {}); check the name of the solver", .control.display(), .wm.display())]
@@ -127,8 +129,9 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 pub struct RunOptions {
     /// MPI ranks; 1 runs serially (no decomposition).
     pub np: usize,
-    /// Remove earlier results (time directories after 0, `processor*`, `log.*`,
-    /// `postProcessing`) before running.
+    /// Remove earlier results before running: time directories after 0, `processor*`,
+    /// the function objects' `postProcessing/<name>`, the tools' `log.<tool>`, the run
+    /// record and sanity report; a user's files stay ([`super::case_dir`]).
     pub clean: bool,
 }
 
@@ -340,33 +343,10 @@ fn read_and_wait(
     Ok(())
 }
 
-/// Removes results of an earlier run; returns how many entries were removed.
+/// Removes results of an earlier run (only what OpenFOAM and foamfit produce:
+/// [`super::case_dir::clean_run_products`]); returns how many entries were removed.
 fn clean(case: &Path) -> Result<usize, RunError> {
-    let mut n = 0;
-    for (t, dir) in time_dirs(case)? {
-        if t > 0.0 {
-            fs::remove_dir_all(&dir).map_err(io_err(&dir))?;
-            n += 1;
-        }
-    }
-    for dir in processor_dirs(case)? {
-        fs::remove_dir_all(&dir).map_err(io_err(&dir))?;
-        n += 1;
-    }
-    let pp = case.join("postProcessing");
-    if pp.is_dir() {
-        fs::remove_dir_all(&pp).map_err(io_err(&pp))?;
-        n += 1;
-    }
-    for entry in fs::read_dir(case).map_err(io_err(case))? {
-        let entry = entry.map_err(io_err(case))?;
-        let name = entry.file_name();
-        if name.to_string_lossy().starts_with("log.") && entry.path().is_file() {
-            fs::remove_file(entry.path()).map_err(io_err(&entry.path()))?;
-            n += 1;
-        }
-    }
-    Ok(n)
+    Ok(super::case_dir::clean_run_products(case)?.len())
 }
 
 /// A number entry of `controlDict`.
