@@ -294,3 +294,88 @@ fn physics_switches_write_matching_dictionaries() {
         }
     }
 }
+
+/// `--also-params`: a params.toml's model (here the output format of `foamfit fit`) goes
+/// into its own passive fiberOrientation object with its numbers; the preset files of
+/// data/params give the same object as the preset of the same name; a field name taken
+/// twice is refused and nothing is written.
+#[test]
+fn also_params_transport_a_params_files_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fitted = tmp.path().join("my-fit.toml");
+    std::fs::write(
+        &fitted,
+        "format = 1\n[fiber]\naspect_ratio = 22.16\nequivalent = \"zhang\"\nvolume_fraction = 0.1\n\
+         [model]\nname = \"ard-rsc\"\nkappa = 0.4321\nb = [1e-3, 2e-4, 0.011, 3e-6, 4e-7]\n\
+         [closure]\nname = \"ibof5\"\n",
+    )
+    .unwrap();
+    let ff = env!("CARGO_BIN_EXE_foamfit");
+    let case = tmp.path().join("p");
+    let o = Command::new(ff)
+        .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
+        .args(["--also-preset", "ft-fitted", "--also-params"])
+        .arg(&fitted)
+        .arg("--out")
+        .arg(&case)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap();
+    let block = control
+        .split("fiberOrientation_A_myFit")
+        .nth(1)
+        .expect("a function object for A_myFit");
+    let block = &block[..block.find('}').unwrap()];
+    let words: Vec<Vec<&str>> = block
+        .lines()
+        .map(|l| l.trim().trim_end_matches(';').split_whitespace().collect())
+        .collect();
+    assert!(words.contains(&vec!["field", "A_myFit"]), "{block}");
+    assert!(words.contains(&vec!["model", "ARD-RSC"]), "{block}");
+    assert!(words.contains(&vec!["kappa", "0.4321"]), "{block}");
+    assert!(
+        words.contains(&vec!["b", "(0.001", "0.0002", "0.011", "3e-6", "4e-7)"]),
+        "{block}"
+    );
+    assert!(case.join("0/A_myFit").is_file());
+    // The preset's file through --also-params: the same object as --also-preset's.
+    let case2 = tmp.path().join("p2");
+    let o = Command::new(ff)
+        .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
+        .args(["--also-params", "data/params/ft-fitted.toml", "--out"])
+        .arg(&case2)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let object = |text: &str| {
+        let b = text
+            .split("fiberOrientation_A_ftFitted")
+            .nth(1)
+            .unwrap()
+            .to_string();
+        b[..b.find('}').unwrap()].to_string()
+    };
+    let control2 = std::fs::read_to_string(case2.join("system/controlDict")).unwrap();
+    assert_eq!(object(&control), object(&control2));
+    // Taken twice: refused, nothing written.
+    let case3 = tmp.path().join("p3");
+    let o = Command::new(ff)
+        .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
+        .args([
+            "--also-preset",
+            "ft-fitted",
+            "--also-params",
+            "data/params/ft-fitted.toml",
+        ])
+        .arg("--out")
+        .arg(&case3)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("A_ftFitted is already taken"),
+        "{e}"
+    );
+    assert!(!case3.exists());
+}

@@ -45,7 +45,8 @@ pub struct CuboidArgs {
     /// Case directory to write.
     #[arg(long)]
     pub out: PathBuf,
-    /// Replace an existing case directory (only an OpenFOAM case or an empty directory).
+    /// Replace an existing case that foamfit wrote (its .foamfit-manifest); refused when
+    /// anything in it is neither foamfit's nor an OpenFOAM run's (the error names it).
     #[arg(long)]
     pub force: bool,
     /// Cells along x1 (shear gradient), x2 (flow), x3.

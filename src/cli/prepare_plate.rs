@@ -58,13 +58,19 @@ pub struct PlateArgs {
     /// several models from one run for `foamfit compare --field`.
     #[arg(long = "also-preset", value_delimiter = ',')]
     pub also_presets: Vec<ModelPreset>,
+    /// Also transport the models of these params.toml files on the same flow (e.g. the
+    /// output of `foamfit fit`), comma separated or repeated: field A_<file stem in
+    /// camelCase> (fit/ard-rsc.toml: A_ardRsc), not fed back into the viscosity.
+    #[arg(long = "also-params", value_delimiter = ',')]
+    pub also_params: Vec<PathBuf>,
     /// Stop after this fraction of the filling time (short test runs).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub fill_fraction: f64,
     /// Case directory to write.
     #[arg(long)]
     pub out: PathBuf,
-    /// Replace an existing case directory (only an OpenFOAM case).
+    /// Replace an existing case that foamfit wrote (its .foamfit-manifest); refused when
+    /// anything in it is neither foamfit's nor an OpenFOAM run's (the error names it).
     #[arg(long)]
     pub force: bool,
 }
@@ -157,6 +163,16 @@ pub fn run(args: PlateArgs) -> Result<()> {
                     v.push((p.field_name().to_string(), p.params(&material_for_passive)));
                 }
             }
+            for path in &args.also_params {
+                let name = passive_field_name(path)?;
+                if v.iter().any(|(n, _)| *n == name) {
+                    bail!(
+                        "--also-params {}: field A_{name} is already taken (another preset or file)",
+                        path.display()
+                    );
+                }
+                v.push((name, Params::load(path)?));
+            }
             v
         },
     };
@@ -180,10 +196,36 @@ pub fn run(args: PlateArgs) -> Result<()> {
 }
 
 fn preset_name(p: ModelPreset) -> &'static str {
-    match p {
-        ModelPreset::FtBay => "ft-bay",
-        ModelPreset::FtFitted => "ft-fitted",
-        ModelPreset::ArdRscPt => "ard-rsc-pt",
-        ModelPreset::ArdRscFitted => "ard-rsc-fitted",
+    p.cli_name()
+}
+
+/// The field suffix of an `--also-params` file: its stem in camelCase, letters and digits
+/// only (`fit/ard-rsc.toml` -> `ardRsc`), as OpenFOAM words and `foamfit compare --field`
+/// want them.
+fn passive_field_name(path: &std::path::Path) -> Result<String> {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut name = String::new();
+    let mut upper = false;
+    for c in stem.chars() {
+        if c.is_ascii_alphanumeric() {
+            if upper && !name.is_empty() {
+                name.push(c.to_ascii_uppercase());
+            } else {
+                name.push(c);
+            }
+            upper = false;
+        } else {
+            upper = true;
+        }
     }
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        bail!(
+            "--also-params {}: the file name must start with a letter (it names the field A_<stem>)",
+            path.display()
+        );
+    }
+    Ok(name)
 }

@@ -4,8 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Material;
-use crate::model::ModelKind;
-use crate::params::{CiParam, ClosureParams, FiberParams, ModelParams, Params, FORMAT};
+use crate::params::{FiberParams, Params};
 
 /// The four orientation models the paper compares (Sect. 4.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
@@ -25,53 +24,48 @@ pub enum ModelPreset {
 }
 
 impl ModelPreset {
-    /// The preset as a params.toml (fiber from `material`, IBOF5, Zhang's equivalent
-    /// aspect ratio as in the paper).
-    pub fn params(self, material: &Material) -> Params {
-        let model = match self {
-            ModelPreset::FtBay => ModelParams {
-                name: ModelKind::FolgarTucker,
-                ci: Some(CiParam::Correlation("bay".into())),
-                kappa: None,
-                b: None,
-                ..ModelParams::named(ModelKind::FolgarTucker)
-            },
-            ModelPreset::FtFitted => ModelParams {
-                name: ModelKind::FolgarTucker,
-                ci: Some(CiParam::Value(0.0010)),
-                kappa: None,
-                b: None,
-                ..ModelParams::named(ModelKind::FolgarTucker)
-            },
-            ModelPreset::ArdRscPt => ModelParams {
-                name: ModelKind::ArdRsc,
-                ci: None,
-                kappa: Some(1.0 / 30.0),
-                b: Some([1.924e-4, 5.839e-3, 0.04, 1.168e-5, 0.0]),
-                ..ModelParams::named(ModelKind::ArdRsc)
-            },
-            ModelPreset::ArdRscFitted => ModelParams {
-                name: ModelKind::ArdRsc,
-                ci: None,
-                kappa: Some(0.5275),
-                b: Some([8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14]),
-                ..ModelParams::named(ModelKind::ArdRsc)
-            },
-        };
-        Params {
-            format: FORMAT,
-            fiber: FiberParams {
-                aspect_ratio: material.fiber.aspect_ratio,
-                equivalent: crate::material::Equivalent::Zhang,
-                volume_fraction: Some(material.fiber.volume_fraction),
-            },
-            model,
-            closure: ClosureParams::default(),
-            flow: None,
-            initial: None,
-            solver: None,
-            fit: None,
+    /// The preset's params.toml in `data/params/` (compiled in: the files are the one
+    /// source of these numbers).
+    pub fn params_text(self) -> &'static str {
+        match self {
+            ModelPreset::FtBay => include_str!("../../../data/params/ft-bay.toml"),
+            ModelPreset::FtFitted => include_str!("../../../data/params/ft-fitted.toml"),
+            ModelPreset::ArdRscPt => include_str!("../../../data/params/ard-rsc-pt.toml"),
+            ModelPreset::ArdRscFitted => {
+                include_str!("../../../data/params/ard-rsc-fitted.toml")
+            }
         }
+    }
+
+    /// The file `params_text` comes from, relative to the repository.
+    pub fn params_file(self) -> String {
+        format!("data/params/{}.toml", self.cli_name())
+    }
+
+    /// The preset's name on the command line (`ft-bay`, ...).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            ModelPreset::FtBay => "ft-bay",
+            ModelPreset::FtFitted => "ft-fitted",
+            ModelPreset::ArdRscPt => "ard-rsc-pt",
+            ModelPreset::ArdRscFitted => "ard-rsc-fitted",
+        }
+    }
+
+    /// The preset as a params.toml (its file in `data/params/`), with the fiber of
+    /// `material` (the files hold the paper's, Table 2, which is the default material's).
+    pub fn params(self, material: &Material) -> Params {
+        let mut params = Params::parse(
+            self.params_text(),
+            std::path::Path::new(&self.params_file()),
+        )
+        .expect("the preset files in data/params are valid (tested)");
+        params.fiber = FiberParams {
+            aspect_ratio: material.fiber.aspect_ratio,
+            equivalent: crate::material::Equivalent::Zhang,
+            volume_fraction: Some(material.fiber.volume_fraction),
+        };
+        params
     }
 }
 
@@ -105,5 +99,22 @@ mod tests {
         }
         let bay = ModelPreset::FtBay.params(&m).model_spec().unwrap();
         assert!((bay.ci - 0.0038).abs() < 5e-5);
+        // The files carry the paper's numbers (Tables 3 and 4, Phelps and Tucker).
+        let fitted = ModelPreset::FtFitted.params(&m).model_spec().unwrap();
+        assert_eq!(fitted.ci, 0.0010);
+        let pt = ModelPreset::ArdRscPt.params(&m).model_spec().unwrap();
+        assert_eq!(pt.kappa, 1.0 / 30.0);
+        assert_eq!(pt.b, [1.924e-4, 5.839e-3, 0.04, 1.168e-5, 0.0]);
+        let t4 = ModelPreset::ArdRscFitted.params(&m).model_spec().unwrap();
+        assert_eq!(t4.kappa, 0.5275);
+        assert_eq!(
+            t4.b,
+            [8.2314e-4, 2.6519e-12, 0.0099, 6.5115e-15, 2.3331e-14]
+        );
+        // The default material's fiber is the files' own.
+        for p in [ModelPreset::FtBay, ModelPreset::ArdRscFitted] {
+            let file = Params::parse(p.params_text(), std::path::Path::new("f")).unwrap();
+            assert_eq!(p.params(&m), file);
+        }
     }
 }
