@@ -379,3 +379,18 @@ fn also_params_transport_a_params_files_model() {
     );
     assert!(!case3.exists());
 }
+
+/// The library refuses what the CLI refuses: a volume flow outside the sane range (1e300
+/// gave a fill time of 0.000 s), and writes nothing.
+#[test]
+fn write_plate_case_checks_the_speed_range() {
+    let tmp = tempfile::tempdir().unwrap();
+    for q in [1e300, 0.0, -50.0, f64::NAN, 1e-9] {
+        let mut c = case(Resolution::Quick, 1.0, None);
+        c.speed_cm3_s = q;
+        let out = tmp.path().join("p");
+        let e = write_plate_case(&c, &out, false).unwrap_err().to_string();
+        assert!(e.contains("speed") && e.contains("cm^3/s"), "{q}: {e}");
+        assert!(!out.exists(), "{q}: wrote something");
+    }
+}

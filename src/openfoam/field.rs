@@ -297,6 +297,12 @@ impl Field {
 /// Reads the bytes of `path`, or of `path.gz` when `path` does not exist, decompressing
 /// gzip content (recognised by its magic bytes). Returns the path actually read.
 pub fn read_bytes(path: &Path) -> Result<(PathBuf, Vec<u8>), FoamError> {
+    read_bytes_limited(path, crate::limits::MAX_DECOMPRESSED_BYTES)
+}
+
+/// [`read_bytes`] with gzip content refused once it inflates beyond `max_inflated` bytes
+/// (memory stays bounded by it).
+pub fn read_bytes_limited(path: &Path, max_inflated: u64) -> Result<(PathBuf, Vec<u8>), FoamError> {
     let actual = if !path.exists() {
         let gz = gz_path(path);
         if gz.exists() {
@@ -311,11 +317,24 @@ pub fn read_bytes(path: &Path) -> Result<(PathBuf, Vec<u8>), FoamError> {
     if raw.starts_with(&[0x1f, 0x8b]) {
         let mut out = Vec::new();
         flate2::read::MultiGzDecoder::new(raw.as_slice())
+            .take(max_inflated.saturating_add(1))
             .read_to_end(&mut out)
             .map_err(|source| FoamError::Gzip {
                 path: actual.clone(),
                 source,
             })?;
+        if out.len() as u64 > max_inflated {
+            return Err(FoamError::Gzip {
+                path: actual,
+                source: std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!(
+                        "inflates to more than {max_inflated} bytes ({} compressed): refused",
+                        raw.len()
+                    ),
+                ),
+            });
+        }
         Ok((actual, out))
     } else if actual.extension().is_some_and(|e| e == "gz") {
         Err(FoamError::Gzip {
@@ -1032,6 +1051,29 @@ mod tests {
 
     const HEAD: &str =
         "FoamFile { version 2.0; format ascii; class volSymmTensorField; object A; }\n";
+
+    #[test]
+    fn gzip_inflation_is_bounded() {
+        use std::io::Write;
+        let dir = tempfile::tempdir().unwrap();
+        // 1 MB of zeros compresses to about 1 kB: a small "bomb".
+        let mut z = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        z.write_all(&vec![0u8; 1 << 20]).unwrap();
+        let gz = z.finish().unwrap();
+        assert!(gz.len() < 4096, "{}", gz.len());
+        let path = dir.path().join("A.gz");
+        std::fs::write(&path, &gz).unwrap();
+        let e = read_bytes_limited(&path, 1 << 16).unwrap_err().to_string();
+        assert!(
+            e.contains("A.gz") && e.contains("inflates to more than 65536 bytes"),
+            "{e}"
+        );
+        // At the limit exactly: read.
+        let (_, bytes) = read_bytes_limited(&path, 1 << 20).unwrap();
+        assert_eq!(bytes.len(), 1 << 20);
+        // The default limit is far above real fields.
+        assert!(read_bytes(&path).is_ok());
+    }
 
     #[test]
     fn empty_nonuniform_patch_value() {

@@ -289,12 +289,9 @@ impl<'a> Setup<'a> {
         case.scene
             .validate()
             .map_err(|m| PlateError::Invalid(format!("scene: {m}")))?;
-        if !(case.speed_cm3_s.is_finite() && case.speed_cm3_s > 0.0) {
-            return Err(PlateError::Invalid(format!(
-                "--speed: must be a positive volume flow in cm^3/s, got {}",
-                case.speed_cm3_s
-            )));
-        }
+        // The library's callers get the CLI's range check too (1e300 would give a fill
+        // time of 0.000 s).
+        crate::limits::speed_cm3_s("speed", case.speed_cm3_s).map_err(PlateError::Invalid)?;
         if !(case.fill_fraction > 0.0 && case.fill_fraction <= 1.0) {
             return Err(PlateError::Invalid(format!(
                 "fill fraction must be in (0, 1], got {}",
