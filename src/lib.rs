@@ -1,14 +1,22 @@
-//! foamfit: fiber orientation models (Folgar-Tucker, RSC, ARD-RSC) for short-fiber
+//! foamfit: fiber orientation models (Folgar-Tucker, RSC, ARD-RSC and more) for short-fiber
 //! composites, fitted to microscale data and coupled to OpenFOAM.
 //!
 //! One module per concept:
 //! * [`tensor`]: symmetric second-order and fourth-order tensors, eigen-decomposition;
 //! * [`kinematics`]: the velocity gradient convention `L_ij = du_i/dx_j`, `D`, `W`, shear rate;
 //! * [`closure`]: closure approximations (IBOF5, linear, quadratic, hybrid, ORW3);
-//! * [`model`]: orientation models (Jeffery, Folgar-Tucker, RSC, ARD-RSC);
+//! * [`model`]: orientation models (Jeffery, Folgar-Tucker, RSC, ARD-RSC, MRD, iARD-RPR, pARD-RPR);
 //! * [`material`]: fiber geometry, equivalent aspect ratio, C_I correlations, viscosity;
 //! * [`integrate`]: time integrators (Euler, RK4, Dormand-Prince 5(4)) with numerics reports;
+//! * [`simulation`]: one orientation solve (model, closure, flow, integrator) as `solve` runs it;
+//! * [`micro`]: microscale A_ij(t) data (the SPH realizations) and their mean;
+//! * [`fit`]: fitting C_I, kappa and b1..b5 to micro data (global search, then Nelder-Mead);
+//! * [`thermoset`]: the thermoset's cure kinetics and Castro-Macosko viscosity;
+//! * [`hele_shaw`]: the centre-gated disk's exact Hele-Shaw flow and streamline orientation;
+//! * [`compare`]: through-thickness profiles at the CT positions, MSE against CT data;
 //! * [`params`]: the `params.toml` format shared by `solve`, `fit` and the OpenFOAM cases;
+//! * [`limits`]: the sane ranges of inputs and their messages;
+//! * [`fsutil`]: atomic file writes (temporary file, then rename);
 //! * [`plot`]: PNG/SVG plots with an embedded font;
 //! * [`openfoam`]: OpenFOAM file I/O and case building.
 
