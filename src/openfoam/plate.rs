@@ -65,6 +65,10 @@ pub const MAX_ALPHA_CO: f64 = 1.5;
 pub const MAX_STRAIN_PER_SUBSTEP: f64 = 0.25;
 /// Initial-residual tolerance of the outer (PIMPLE) iterations on U and p_rgh.
 pub const OUTER_TOLERANCE: f64 = 1e-3;
+/// Under-relaxation of p_rgh (field) and U (equation) in every outer iteration, the
+/// last one included.
+pub const P_RELAXATION: f64 = 0.5;
+pub const U_RELAXATION: f64 = 0.8;
 /// Melt matrix viscosity over the pseudo-air's viscosity.
 pub const AIR_VISCOSITY_RATIO: f64 = 100.0;
 /// The record of what `prepare plate` wrote, in the case directory.

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::{
     banner, dictionary, write, PlateError, Setup, MAX_ALPHA_CO, MAX_CO, MAX_ORIENTATION_COURANT,
-    MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, SOLVER,
+    MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, P_RELAXATION, SOLVER, U_RELAXATION,
 };
 use crate::model::ModelSpec;
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
@@ -336,14 +336,30 @@ pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
                         ),
                 ),
         )
+        .comment(
+            "The last outer iteration is relaxed like the others. Unrelaxed (Final factors 1)\n\
+             it restarted p_rgh from an initial residual of 0.3-0.4 in every step (the\n\
+             relaxed iterations had reached 4e-3), so the next step began off its fixed\n\
+             point: at 11 cells across 39 % of the steps ran into the cap of 50 outer\n\
+             iterations, at 13 and 17 across all of them until MULES failed. Relaxed, the\n\
+             13-across fill converged in 4.0 outer iterations per step (docs/plate.md).\n\
+             At convergence (residualControl) the factors do not change the solution.",
+        )
         .sub(
             "relaxationFactors",
             Dict::new()
                 .sub(
                     "fields",
-                    Dict::new().entry("p_rgh", 0.5).entry("p_rghFinal", 1),
+                    Dict::new()
+                        .entry("p_rgh", P_RELAXATION)
+                        .entry("p_rghFinal", P_RELAXATION),
                 )
-                .sub("equations", Dict::new().entry("U", 0.8).entry("UFinal", 1)),
+                .sub(
+                    "equations",
+                    Dict::new()
+                        .entry("U", U_RELAXATION)
+                        .entry("UFinal", U_RELAXATION),
+                ),
         );
     write(
         dictionary("fvSolution", "system", solution),
