@@ -70,6 +70,8 @@ pub enum CompareError {
     },
     #[error(transparent)]
     Foam(#[from] FoamError),
+    #[error(transparent)]
+    Vtk(#[from] crate::vtk::VtkError),
     #[error("{}: {message}", .case.display())]
     Case { case: PathBuf, message: String },
     #[error("{}: {message}", .path.display())]
@@ -706,6 +708,12 @@ pub enum CentreSource {
     Field(String),
     /// Written now by `postProcess -func writeCellCentres` at this time directory.
     PostProcess(String),
+    /// Computed from the cells of a VTK file ([`crate::vtk`]); `vertex_mean_cells` cells
+    /// (XML polyhedra) got the vertex mean, the others OpenFOAM's centroid.
+    Vtk {
+        file: PathBuf,
+        vertex_mean_cells: usize,
+    },
 }
 
 /// Reads the cell centres (mesh units) of `case`: the `C` field at `time` if there is one,

@@ -10,7 +10,8 @@
 //! * [`integrate`]: time integrators (Euler, RK4, Dormand-Prince 5(4)) with numerics reports;
 //! * [`params`]: the `params.toml` format shared by `solve`, `fit` and the OpenFOAM cases;
 //! * [`plot`]: PNG/SVG plots with an embedded font;
-//! * [`openfoam`]: OpenFOAM file I/O and case building.
+//! * [`openfoam`]: OpenFOAM file I/O and case building;
+//! * [`vtk`]: VTK files in (other solvers' results, foamToVTK output) and out (`export`).
 
 // Index loops mirror the index notation of the equations (A_ijkl D_kl); iterator chains
 // would hide it.
@@ -33,3 +34,4 @@ pub mod plot;
 pub mod simulation;
 pub mod tensor;
 pub mod thermoset;
+pub mod vtk;

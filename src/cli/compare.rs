@@ -3,11 +3,12 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::compare::{
-    compare_column, extract_column, read_case, read_ct_csv, synthetic_ct, write_ct_csv, CaseData,
-    Comparison, CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
+    compare_column, extract_column, read_ct_csv, synthetic_ct, write_ct_csv, CaseData, Comparison,
+    CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
 };
 use foamfit::fsutil::write_atomic;
 use foamfit::plot::{bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series};
+use foamfit::vtk::{read_any_case, SymOrder};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -29,7 +30,9 @@ pub struct CompareArgs {
     /// Time directory of --reference-case: latest or a time value. [default: --time]
     #[arg(long, requires = "reference_case")]
     pub reference_time: Option<String>,
-    /// OpenFOAM case directory (serial or decomposed); repeat for several models.
+    /// OpenFOAM case directory (serial or decomposed), or a VTK result: a .vtu or .vtk
+    /// file (unstructured grid, A as cell data) or a foamToVTK output directory; repeat
+    /// for several models.
     #[arg(long = "case", required = true)]
     pub cases: Vec<PathBuf>,
     /// Orientation field of each case (one per --case, or one for all): A, or a
@@ -61,6 +64,10 @@ pub struct CompareArgs {
     /// Do not run 'postProcess -func writeCellCentres' when a case has no C field.
     #[arg(long)]
     pub no_postprocess: bool,
+    /// Order of a 6-component orientation in VTK inputs: vtk (xx yy zz xy yz xz, what
+    /// foamToVTK and ParaView write) or openfoam (xx xy xz yy yz zz).
+    #[arg(long, default_value = "vtk")]
+    pub vtk_order: String,
     /// Profile plot like Figs. 9/10 (.png or .svg); the MSE bar chart (Fig. 11) is written
     /// beside it as <stem>-mse.<ext> unless --bar-plot is given.
     #[arg(long)]
@@ -177,8 +184,15 @@ fn reference_profiles(
             .map(|s| parse_position(s))
             .collect::<Result<_>>()?
     };
-    let data = read_case(reference, &field, time, unit, !args.no_postprocess)
-        .with_context(|| format!("reference case {} field {field}", reference.display()))?;
+    let data = read_any_case(
+        reference,
+        &field,
+        time,
+        unit,
+        !args.no_postprocess,
+        order(args)?,
+    )
+    .with_context(|| format!("reference case {} field {field}", reference.display()))?;
     let mut out = Vec::new();
     for pos in positions {
         let at = pos.resolve(&data.scene);
@@ -188,6 +202,12 @@ fn reference_profiles(
         out.push((CtProfile::from_column(&col, data.case.clone()), pos));
     }
     Ok(out)
+}
+
+fn order(args: &CompareArgs) -> Result<SymOrder> {
+    args.vtk_order
+        .parse::<SymOrder>()
+        .map_err(|e| anyhow::anyhow!("--vtk-order: {e}"))
 }
 
 fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
@@ -269,6 +289,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
             bail!("--surface-x3: not finite");
         }
     }
+    order(&args)?;
     let labels = labels(&args)?;
     {
         use super::outputs::{check_all, Kind};
@@ -297,7 +318,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     };
     let mut cases = Vec::new();
     for (c, field) in args.cases.iter().zip(fields(&args)?) {
-        let data = read_case(c, &field, time, unit, !args.no_postprocess)
+        let data = read_any_case(c, &field, time, unit, !args.no_postprocess, order(&args)?)
             .with_context(|| format!("case {} field {field}", c.display()))?;
         if let Some(why) = foamfit::openfoam::run_record::partial(c) {
             eprintln!(
@@ -631,7 +652,7 @@ fn make_synthetic(args: &CompareArgs, out: &Path, time: TimeSel, unit: MeshUnit)
         .into_iter()
         .next()
         .unwrap_or_else(|| "A".into());
-    let data = read_case(case, &field, time, unit, !args.no_postprocess)
+    let data = read_any_case(case, &field, time, unit, !args.no_postprocess, order(args)?)
         .with_context(|| format!("case {}", case.display()))?;
     let at = pos.resolve(&data.scene);
     let col = extract_column(&data.centres_mm, &data.a, at, surface_for(args, &data)?)?;

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 mod compare;
 mod crosscheck;
 mod crosscheck_disk;
+mod export;
 mod fit;
 mod outputs;
 mod prepare;
@@ -50,6 +51,8 @@ enum Command {
     Run(run::RunArgs),
     /// Compare an OpenFOAM run's orientation with foamfit's integration of the same model.
     Crosscheck(crosscheck::CrosscheckArgs),
+    /// Write a case's cells with A, its eigenvalues and principal direction as a VTK file.
+    Export(export::ExportArgs),
 }
 
 /// The command line definition: negative numbers are values everywhere (`--time -1`,
@@ -144,6 +147,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Prepare(args) => prepare::run(args),
         Command::Run(args) => run::run(args),
         Command::Crosscheck(args) => crosscheck::run(args),
+        Command::Export(args) => export::run(args),
     }
 }
 

@@ -4,18 +4,19 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::compare::interp_linear;
 use foamfit::compare::{
-    along_flow, read_case, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel,
-    CT2_MM,
+    along_flow, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel, CT2_MM,
 };
 use foamfit::fsutil::write_atomic;
 use foamfit::plot::{plot_panels, Color, LineStyle, Panel, Series};
+use foamfit::vtk::{read_any_case, SymOrder};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 #[command(after_long_help = PROFILE_HELP)]
 pub struct ProfileArgs {
-    /// OpenFOAM case directories (serial or decomposed), one per model.
+    /// OpenFOAM case directories (serial or decomposed), or VTK results (.vtu/.vtk file
+    /// or foamToVTK output directory), one per model.
     #[arg(required = true)]
     pub cases: Vec<PathBuf>,
     /// Layer of cells: surface (the row right under the sprue-side surface) or midplane.
@@ -52,6 +53,10 @@ pub struct ProfileArgs {
     /// Do not run 'postProcess -func writeCellCentres' when a case has no C field.
     #[arg(long)]
     pub no_postprocess: bool,
+    /// Order of a 6-component orientation in VTK inputs: vtk (xx yy zz xy yz xz, what
+    /// foamToVTK and ParaView write) or openfoam (xx xy xz yy yz zz).
+    #[arg(long, default_value = "vtk")]
+    pub vtk_order: String,
     /// CT profile to mark on the plot (its value at the layer's z); repeat, with
     /// --ct-position for each.
     #[arg(long = "ct")]
@@ -89,6 +94,10 @@ pub fn run(args: ProfileArgs) -> Result<()> {
         .mesh_unit
         .parse::<MeshUnit>()
         .map_err(|e| anyhow::anyhow!("--mesh-unit: {e}"))?;
+    let order = args
+        .vtk_order
+        .parse::<SymOrder>()
+        .map_err(|e| anyhow::anyhow!("--vtk-order: {e}"))?;
     {
         use super::outputs::{check_all, Kind};
         check_all(&[
@@ -157,7 +166,7 @@ pub fn run(args: ProfileArgs) -> Result<()> {
         ),
     };
     for (case, field) in args.cases.iter().zip(&fields) {
-        let data = read_case(case, field, time, unit, !args.no_postprocess)
+        let data = read_any_case(case, field, time, unit, !args.no_postprocess, order)
             .with_context(|| format!("case {} field {field}", case.display()))?;
         let to = args
             .to

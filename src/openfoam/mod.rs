@@ -14,6 +14,7 @@ pub mod disk;
 pub mod disk_check;
 pub mod error;
 pub mod field;
+pub mod mesh;
 pub mod parse;
 pub mod plate;
 pub mod run;
