@@ -9,6 +9,10 @@
 //! live heap bytes during each parse, and refuses any single allocation above
 //! [`HARD_CAP`] (the process then aborts: a failed test, not a machine out of memory).
 //!
+//! The VTK readers (src/vtk.rs, through vtkio) get the same treatment on the foamToVTK
+//! fixtures of tests/data/vtk (XML and legacy, ASCII and binary), with counts
+//! (`NumberOfCells='..'`, `POINTS ..`, `CELLS ..`, FIELD array sizes) replaced by huge ones.
+//!
 //! This binary holds one test, so no other test allocates while it measures.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -211,6 +215,28 @@ fn mutate(rng: &mut rand_chacha::ChaCha8Rng, b: &[u8]) -> Vec<u8> {
     v
 }
 
+/// A count of a VTK file replaced by a huge one.
+fn vtk_count(rng: &mut rand_chacha::ChaCha8Rng, b: &[u8]) -> Vec<u8> {
+    let keys: [&[u8]; 7] = [
+        b"NumberOfCells='",
+        b"NumberOfPoints='",
+        b"NumberOfComponents='",
+        b"POINTS ",
+        b"CELLS ",
+        b"CELL_DATA ",
+        b"A 6 ",
+    ];
+    let key = keys[rng.gen_range(0..keys.len())];
+    let mut v = b.to_vec();
+    if let Some(p) = find(&v, key) {
+        let at = p + key.len();
+        let end = at + v[at..].iter().take_while(|c| c.is_ascii_digit()).count();
+        let n = HUGE[rng.gen_range(0..HUGE.len())];
+        v.splice(at..end, n.bytes());
+    }
+    v
+}
+
 #[test]
 fn mutated_fixtures_parse_within_the_allocation_cap() {
     let fixtures = [
@@ -305,6 +331,46 @@ fn mutated_fixtures_parse_within_the_allocation_cap() {
         assert!(peak <= budget(b.len()), "{peak}");
         n_inputs += 1;
     }
+    // VTK: the foamToVTK fixtures, mutated, through the whole reading path.
+    let vtk_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/vtk");
+    let mut vtk_ok = 0;
+    for name in [
+        "slab-xml-binary.vtu",
+        "slab-xml-ascii.vtu",
+        "slab-legacy-binary.vtk",
+        "slab-legacy-ascii.vtk",
+    ] {
+        let bytes = fs::read(vtk_dir.join(name)).unwrap();
+        let path = Path::new(name);
+        let read = |b: &[u8]| -> bool {
+            match foamfit::vtk::parse_grid(path, b) {
+                Ok(g) => {
+                    let c = foamfit::vtk::cell_centres(&g);
+                    let a = foamfit::vtk::orientation(&g, "A", foamfit::vtk::SymOrder::Vtk);
+                    c.is_ok() && a.is_ok()
+                }
+                Err(_) => false,
+            }
+        };
+        assert!(read(&bytes), "{name} itself");
+        for k in 0..150 {
+            let b = if k % 3 == 0 {
+                vtk_count(&mut rng, &bytes)
+            } else {
+                mutate(&mut rng, &bytes)
+            };
+            let (r, peak) = peak_during(|| read(&b));
+            n_inputs += 1;
+            vtk_ok += usize::from(r);
+            assert!(
+                peak <= budget(b.len()),
+                "{name} mutation {k}: {peak} bytes allocated for {} input bytes (budget {})",
+                b.len(),
+                budget(b.len())
+            );
+        }
+    }
+    eprintln!("VTK: 600 mutated inputs, {vtk_ok} still read");
     assert!(n_inputs >= 3000, "{n_inputs} inputs");
     // Some mutations keep a valid file (e.g. a flipped byte in a comment).
     assert!(n_ok > 0);
