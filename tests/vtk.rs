@@ -332,7 +332,7 @@ fn centres_on_a_skewed_mesh_are_openfoams() {
     let d_centroid = max_diff(&centroids, &c);
     let d_mean = max_diff(&means, &c);
     eprintln!(
-        "skewed mesh (36 cells, about 3 mm): max |centroid - C| = {d_centroid:.2e} mm, \
+        "skewed mesh (36 cells of a 12 x 10 x 5 mm block): max |centroid - C| = {d_centroid:.2e} mm, \
          max |vertex mean - C| = {d_mean:.2e} mm"
     );
     // float32 points of |x| <= 12 mm
