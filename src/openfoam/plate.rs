@@ -28,9 +28,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::case_dir::write_case_dir;
 use super::dict::{Dict, FoamFileWriter, Value};
 use crate::fsutil::write_atomic;
-use crate::material::pipes_viscosities;
 use crate::model::ModelSpec;
 use crate::params::Params;
 
@@ -85,10 +85,9 @@ pub enum PlateError {
     Material { path: PathBuf, message: String },
     #[error("parameters: {0}")]
     Params(String),
-    #[error("{}: exists and is not empty (use --force to replace an OpenFOAM case)", .0.display())]
-    Exists(PathBuf),
-    #[error("{}: exists and is not an OpenFOAM case (no system/controlDict); not replaced", .0.display())]
-    NotACase(PathBuf),
+    /// The case directory's policy ([`super::case_dir`]).
+    #[error(transparent)]
+    Dir(#[from] super::case_dir::CaseDirError),
     #[error("{0}")]
     Invalid(String),
     #[error(transparent)]
@@ -168,7 +167,8 @@ pub struct PlateRecord {
     /// Kinematic viscosity the solver treats implicitly, m2/s (isothermal runs).
     pub nu_implicit: f64,
     /// `nu_implicit / nu_matrix`: with `thermal`, the solver's viscosity is this factor x
-    /// the cellwise Castro-Macosko `nuMatrix` (largest effective viscosity of eqs. 9-11).
+    /// the cellwise Castro-Macosko `nuMatrix` ([`super::plugin::implicit_viscosity`]: 1.1 x the
+    /// largest effective viscosity of eqs. 9-11).
     #[serde(default)]
     pub implicit_factor: f64,
     pub density: f64,
@@ -183,18 +183,6 @@ pub struct PlateRecord {
 /// of this source tree. None if neither exists.
 pub fn find_plugin() -> Option<PathBuf> {
     super::case::find_plugin_library().ok()
-}
-
-/// Kinematic viscosity the solver applies implicitly with the fiber stress: the largest
-/// effective viscosity of eqs. 9-11 (uniaxial extension along aligned fibers,
-/// `(eta11 - 4 eta12 + eta23)/3 + eta23`), at least `eta23`. With the implicit part at
-/// least half of every mode's viscosity the lagged explicit remainder is stable at any
-/// time step (amplification `|nu - nuImplicit| / nuImplicit < 1` for a diffusion mode);
-/// docs/plate.md.
-pub fn stabilising_nu(nu_matrix: f64, phi: f64, r: f64) -> f64 {
-    let p = pipes_viscosities(nu_matrix, phi, r);
-    let aligned = (p.eta11 - 4.0 * p.eta12 + p.eta23) / 3.0 + p.eta23;
-    aligned.max(p.eta23)
 }
 
 /// Sample points of the sets function object (m).
@@ -239,25 +227,6 @@ pub fn sample_sets(
         ("surface".into(), along(-0.5 * dz)),
         ("midplane".into(), along(-0.5 * h)),
     ]
-}
-
-fn prepare_dir(out: &Path, force: bool) -> Result<(), PlateError> {
-    if out.exists() {
-        let empty = fs::read_dir(out).map_err(io_err(out))?.next().is_none();
-        if !empty {
-            if !force {
-                return Err(PlateError::Exists(out.to_path_buf()));
-            }
-            if !out.join("system/controlDict").is_file() {
-                return Err(PlateError::NotACase(out.to_path_buf()));
-            }
-            fs::remove_dir_all(out).map_err(io_err(out))?;
-        }
-    }
-    for d in ["system", "constant", "0"] {
-        fs::create_dir_all(out.join(d)).map_err(io_err(out))?;
-    }
-    Ok(())
 }
 
 pub(super) fn write(w: FoamFileWriter, path: &Path) -> Result<(), PlateError> {
@@ -320,12 +289,9 @@ impl<'a> Setup<'a> {
         case.scene
             .validate()
             .map_err(|m| PlateError::Invalid(format!("scene: {m}")))?;
-        if !(case.speed_cm3_s.is_finite() && case.speed_cm3_s > 0.0) {
-            return Err(PlateError::Invalid(format!(
-                "--speed: must be a positive volume flow in cm^3/s, got {}",
-                case.speed_cm3_s
-            )));
-        }
+        // The library's callers get the CLI's range check too (1e300 would give a fill
+        // time of 0.000 s).
+        crate::limits::speed_cm3_s("speed", case.speed_cm3_s).map_err(PlateError::Invalid)?;
         if !(case.fill_fraction > 0.0 && case.fill_fraction <= 1.0) {
             return Err(PlateError::Invalid(format!(
                 "fill fraction must be in (0, 1], got {}",
@@ -368,7 +334,7 @@ impl<'a> Setup<'a> {
             .unwrap_or(case.material.fiber.volume_fraction);
         let r_geom = case.params.fiber.aspect_ratio;
         let nu_impl = if case.anisotropic {
-            stabilising_nu(nu_m, phi, r_geom)
+            super::plugin::implicit_viscosity(nu_m, phi, r_geom)
         } else {
             nu_m
         };
@@ -404,36 +370,43 @@ impl<'a> Setup<'a> {
 }
 
 /// Writes the case to `out` (which must be absent or empty, or an OpenFOAM case with
-/// `force`). Returns the record.
+/// `force`, under [`super::case_dir`]'s policy: built beside and renamed into place).
+/// Returns the record.
 pub fn write_plate_case(
     case: &PlateCase,
     out: &Path,
     force: bool,
 ) -> Result<PlateRecord, PlateError> {
     let s = Setup::new(case)?;
-    prepare_dir(out, force)?;
-    system::block_mesh_dict(&s, out)?;
-    system::control_dict(&s, out)?;
-    system::fv_schemes(&s, out)?;
-    system::fv_solution(out)?;
-    system::decompose_par_dict(out)?;
-    constant::transport_properties(&s, out)?;
-    constant::turbulence_properties(out)?;
-    constant::gravity(out)?;
-    constant::fv_options(&s, out)?;
-    fields::alpha(&s, out)?;
-    fields::velocity(&s, out)?;
-    fields::pressure(&s, out)?;
-    for name in
-        std::iter::once("A".to_string()).chain(s.passive_specs.iter().map(|(f, _)| f.clone()))
-    {
-        fields::orientation(&s, &name, out)?;
-    }
-    if let Some(th) = &case.thermal {
-        fields::temperature(&s, th, out)?;
-        fields::cure(&s, out)?;
-    }
-    write_record(&s, out)
+    let mut record = None;
+    write_case_dir(out, force, |out: &Path| {
+        for d in ["system", "constant", "0"] {
+            fs::create_dir_all(out.join(d)).map_err(io_err(out))?;
+        }
+        system::block_mesh_dict(&s, out)?;
+        system::control_dict(&s, out)?;
+        system::fv_schemes(&s, out)?;
+        system::fv_solution(out)?;
+        system::decompose_par_dict(out)?;
+        constant::transport_properties(&s, out)?;
+        constant::turbulence_properties(out)?;
+        constant::gravity(out)?;
+        constant::fv_options(&s, out)?;
+        fields::alpha(&s, out)?;
+        fields::velocity(&s, out)?;
+        fields::pressure(&s, out)?;
+        for name in
+            std::iter::once("A".to_string()).chain(s.passive_specs.iter().map(|(f, _)| f.clone()))
+        {
+            fields::orientation(&s, &name, out)?;
+        }
+        if let Some(th) = &case.thermal {
+            fields::temperature(&s, th, out)?;
+            fields::cure(&s, out)?;
+        }
+        write_record(&s, out).map(|r| record = Some(r))
+    })?;
+    record.ok_or_else(|| PlateError::Invalid("the case writer returned no record".into()))
 }
 
 /// `foamfit-plate.toml` (the record), `params.toml` and `scene.toml`.
@@ -503,16 +476,4 @@ pub fn initial_melt_volume(s: &Scene) -> f64 {
     let head = pi / 3.0 * s.nozzle.head_length * (rn * rn + rn * rc + rc * rc);
     let chamber = pi * rc * rc * s.chamber.length;
     (bore + head + chamber) * 1e-9
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stabilising_viscosity_exceeds_eta23() {
-        let nu = stabilising_nu(1.0, 0.1, 22.16);
-        let p = pipes_viscosities(1.0, 0.1, 22.16);
-        assert!(nu > p.eta23 && nu < p.eta11);
-    }
 }
