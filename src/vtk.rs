@@ -1429,6 +1429,96 @@ pub fn write_vtk(
     })
 }
 
+/// Points with point data (CT points and sampled columns of `compare --vtk-out`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PointSet {
+    pub points: Vec<[f64; 3]>,
+    /// Point-data arrays, `values[i * n_comp + c]` for point `i`.
+    pub arrays: Vec<Array>,
+}
+
+/// Writes `set` as poly data of vertices: `.vtp` (XML) or `.vtk` (legacy binary),
+/// atomically (over an existing file, as the other outputs of `compare`).
+pub fn write_points(path: &Path, set: &PointSet) -> Result<(), VtkError> {
+    use vtkio::model::PolyDataPiece;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let legacy = match ext.as_str() {
+        "vtp" => false,
+        "vtk" => true,
+        _ => {
+            return Err(invalid(
+                path,
+                "the output must end in .vtp (XML) or .vtk (legacy)",
+            ))
+        }
+    };
+    let n = set.points.len();
+    let verts = if legacy {
+        VertexNumbers::Legacy {
+            num_cells: n as u32,
+            vertices: (0..n as u32).flat_map(|i| [1, i]).collect(),
+        }
+    } else {
+        VertexNumbers::XML {
+            connectivity: (0..n as u64).collect(),
+            offsets: (1..=n as u64).collect(),
+        }
+    };
+    let point = set
+        .arrays
+        .iter()
+        .map(|a| {
+            Attribute::DataArray(DataArray {
+                name: a.name.clone(),
+                elem: match a.n_comp {
+                    9 => ElementType::Tensors,
+                    k => ElementType::Generic(k as u32),
+                },
+                data: IOBuffer::F64(a.values.clone()),
+            })
+        })
+        .collect();
+    let vtk = Vtk {
+        version: if legacy {
+            Version::new_legacy(4, 2)
+        } else {
+            Version::new_xml(1, 0)
+        },
+        title: "foamfit compare".into(),
+        byte_order: if legacy {
+            ByteOrder::BigEndian
+        } else {
+            ByteOrder::LittleEndian
+        },
+        file_path: None,
+        data: DataSet::inline(PolyDataPiece {
+            points: IOBuffer::F64(set.points.iter().flatten().copied().collect()),
+            verts: Some(verts),
+            lines: None,
+            polys: None,
+            strips: None,
+            data: Attributes {
+                point,
+                cell: Vec::new(),
+            },
+        }),
+    };
+    let mut buf = Vec::new();
+    let res = if legacy {
+        vtk.write_legacy(&mut buf)
+    } else {
+        vtk.write_xml(&mut buf)
+    };
+    res.map_err(|e| invalid(path, format!("cannot encode: {e}")))?;
+    crate::fsutil::write_atomic(path, &buf).map_err(|err| VtkError::Io {
+        path: path.to_path_buf(),
+        err,
+    })
+}
+
 /// The cells of an OpenFOAM polyMesh as VTK cells: faces `faces` with `owner` and
 /// `neighbour` (internal faces first). Tetrahedra, pyramids, prisms (VTK wedges) and
 /// hexahedra are recognised by their faces; any other cell is an error naming it.

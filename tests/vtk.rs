@@ -231,13 +231,25 @@ fn cli_compare_on_foamtovtk_directories_matches_native() {
             args.push("--case".into());
             args.push(s(&case.join(name)).into());
         }
+        let vtp = dir.path().join(format!("cols-{time}.vtp"));
+        args.push("--vtk-out".into());
+        args.push(s(&vtp).into());
         let argv: Vec<&str> = args.iter().map(String::as_str).collect();
         let err = ok(foamfit(&argv));
+        check_vtk_out(&vtp, &ct, 5);
         assert!(!err.contains("warning"), "{err}");
         let text = std::fs::read_to_string(&mse).unwrap();
-        let rows: Vec<Vec<String>> = csv::Reader::from_reader(text.as_bytes())
-            .records()
-            .map(|r| r.unwrap().iter().map(String::from).collect())
+        // the first field is quoted ("x1=125,x2=0"), the others hold no comma
+        let rows: Vec<Vec<String>> = text
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let rest = l.strip_prefix('"').expect("a quoted position");
+                let (first, rest) = rest.split_once("\",").expect("closing quote");
+                std::iter::once(first.to_string())
+                    .chain(rest.split(',').map(String::from))
+                    .collect()
+            })
             .collect();
         assert_eq!(rows.len(), 5, "{text}");
         let sum = |r: &Vec<String>| r[12].parse::<f64>().unwrap();
@@ -255,6 +267,45 @@ fn cli_compare_on_foamtovtk_directories_matches_native() {
                 sum(r)
             );
             assert!(d <= mse_tol(native_mse, a_tol(&r[4])), "{text}");
+        }
+    }
+}
+
+/// `--vtk-out`: the CT points (series 0) and each case's column (series 1..) read back.
+fn check_vtk_out(vtp: &Path, ct: &Path, n_cases: usize) {
+    use vtkio::model::{Attribute, DataSet, Piece};
+    let ct = foamfit::compare::read_ct_csv(ct).unwrap();
+    let vtk = vtkio::Vtk::import(vtp).unwrap();
+    let DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("not poly data")
+    };
+    let Piece::Inline(p) = &pieces[0] else {
+        panic!("not inline")
+    };
+    let get = |name: &str| -> Vec<f64> {
+        p.data
+            .point
+            .iter()
+            .find_map(|at| match at {
+                Attribute::DataArray(d) if d.name == name => d.data.cast_into::<f64>(),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    let (series, a11, a) = (get("series"), get("A11"), get("A"));
+    let pts = p.points.cast_into::<f64>().unwrap();
+    assert_eq!(series.len(), ct.len() + 11 * n_cases);
+    assert_eq!(pts.len(), 3 * series.len());
+    let ct_a11: Vec<f64> = (0..series.len())
+        .filter(|&i| series[i] == 0.0)
+        .map(|i| a11[i])
+        .collect();
+    assert_eq!(ct_a11, ct.a11);
+    for i in 0..series.len() {
+        if series[i] > 0.0 {
+            assert_eq!(a[9 * i], a11[i]);
+            // the column at x1 = 125 mm, in metres
+            assert!((pts[3 * i] - 0.125).abs() < 1e-6, "{}", pts[3 * i]);
         }
     }
 }

@@ -81,6 +81,11 @@ pub struct CompareArgs {
     /// CSV of the profiles at the CT z's (position, label, z, simulated and CT values).
     #[arg(long)]
     pub profiles_out: Option<PathBuf>,
+    /// VTK poly data (.vtp or .vtk) for ParaView, in mesh units: the CT points (series 0,
+    /// A11, A22 of the CT file; A is NaN) and every case's column cells (series k for the
+    /// k-th --case, A as a 9-component tensor), with z_mm and the position index.
+    #[arg(long)]
+    pub vtk_out: Option<PathBuf>,
     /// Generator of the synthetic example: write a CT profile made from the (single)
     /// case's column at the (single) position plus seeded noise, then stop.
     #[arg(long, hide = true)]
@@ -296,6 +301,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         check_all(&[
             ("--out", args.out.as_deref(), Kind::File),
             ("--profiles-out", args.profiles_out.as_deref(), Kind::File),
+            ("--vtk-out", args.vtk_out.as_deref(), Kind::File),
             ("--plot", args.plot.as_deref(), Kind::Plot),
             ("--bar-plot", args.bar_plot.as_deref(), Kind::Plot),
             ("--synthetic-ct", args.synthetic_ct.as_deref(), Kind::File),
@@ -371,6 +377,10 @@ pub fn run(args: CompareArgs) -> Result<()> {
         .with_context(|| format!("cannot write {}", out.display()))?;
         eprintln!("  wrote {}", out.display());
     }
+    if let Some(out) = &args.vtk_out {
+        foamfit::vtk::write_points(out, &vtk_points(&rows, &cts, &labels, unit))?;
+        eprintln!("  wrote {}", out.display());
+    }
     let bar = args.bar_plot.clone().or_else(|| {
         args.plot.as_ref().map(|p| {
             let stem = p
@@ -419,6 +429,65 @@ fn warn_unfilled(data: &CaseData, col: &foamfit::compare::Column, position: &str
             data.case.display(),
             data.time
         );
+    }
+}
+
+/// The points of `--vtk-out` (see its help), coordinates in mesh units.
+fn vtk_points(
+    rows: &[Row],
+    cts: &[(CtProfile, Position)],
+    labels: &[String],
+    unit: MeshUnit,
+) -> foamfit::vtk::PointSet {
+    let to_mesh = 1.0 / unit.to_mm();
+    let (mut pts, mut series, mut pos, mut z, mut a11, mut a22, mut a) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (p, (ct, position)) in cts.iter().enumerate() {
+        // the CT points on the first case's column (its x1, x2 and surface)
+        let Some(r) = rows.iter().find(|r| r.position == position.name()) else {
+            continue;
+        };
+        let col = &r.cmp.column;
+        let up = col.x3_mm.first().is_none_or(|&x| x >= col.surface_x3_mm);
+        for k in 0..ct.len() {
+            let x3 = col.surface_x3_mm + if up { ct.z_mm[k] } else { -ct.z_mm[k] };
+            pts.push([col.centre_mm[0], col.centre_mm[1], x3].map(|x| x * to_mesh));
+            series.push(0.0);
+            pos.push(p as f64);
+            z.push(ct.z_mm[k]);
+            a11.push(ct.a11[k]);
+            a22.push(ct.a22[k]);
+            a.extend([f64::NAN; 9]);
+        }
+        for r in rows.iter().filter(|r| r.position == position.name()) {
+            let k = labels.iter().position(|l| *l == r.label).unwrap_or(0) + 1;
+            let col = &r.cmp.column;
+            for (i, t) in col.a.iter().enumerate() {
+                pts.push([col.centre_mm[0], col.centre_mm[1], col.x3_mm[i]].map(|x| x * to_mesh));
+                series.push(k as f64);
+                pos.push(p as f64);
+                z.push(col.z_mm[i]);
+                a11.push(t[0]);
+                a22.push(t[3]);
+                a.extend([t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]]);
+            }
+        }
+    }
+    let arr = |name: &str, n_comp: usize, values: Vec<f64>| foamfit::vtk::Array {
+        name: name.into(),
+        n_comp,
+        values,
+    };
+    foamfit::vtk::PointSet {
+        points: pts,
+        arrays: vec![
+            arr("series", 1, series),
+            arr("position", 1, pos),
+            arr("z_mm", 1, z),
+            arr("A11", 1, a11),
+            arr("A22", 1, a22),
+            arr("A", 9, a),
+        ],
     }
 }
 
