@@ -18,7 +18,8 @@
 //! * [`limits`]: the sane ranges of inputs and their messages;
 //! * [`fsutil`]: atomic file writes (temporary file, then rename);
 //! * [`plot`]: PNG/SVG plots with an embedded font;
-//! * [`openfoam`]: OpenFOAM file I/O and case building.
+//! * [`openfoam`]: OpenFOAM file I/O and case building;
+//! * [`vtk`]: VTK files in (other solvers' results, foamToVTK output) and out (`export`).
 
 // Index loops mirror the index notation of the equations (A_ijkl D_kl); iterator chains
 // would hide it.
@@ -41,3 +42,4 @@ pub mod plot;
 pub mod simulation;
 pub mod tensor;
 pub mod thermoset;
+pub mod vtk;

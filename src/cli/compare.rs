@@ -3,11 +3,12 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::compare::{
-    compare_column, extract_column, read_case, read_ct_csv, synthetic_ct, write_ct_csv, CaseData,
-    Comparison, CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
+    compare_column, extract_column, read_ct_csv, synthetic_ct, write_ct_csv, CaseData, Comparison,
+    CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
 };
 use foamfit::fsutil::write_atomic;
 use foamfit::plot::{bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series};
+use foamfit::vtk::{read_any_case, SymOrder};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -29,7 +30,9 @@ pub struct CompareArgs {
     /// Time directory of --reference-case: latest or a time value. [default: --time]
     #[arg(long, requires = "reference_case")]
     pub reference_time: Option<String>,
-    /// OpenFOAM case directory (serial or decomposed); repeat for several models.
+    /// OpenFOAM case directory (serial or decomposed), or a VTK result: a .vtu or .vtk
+    /// file (unstructured grid, A as cell data) or a foamToVTK output directory; repeat
+    /// for several models.
     #[arg(long = "case", required = true)]
     pub cases: Vec<PathBuf>,
     /// Orientation field of each case (one per --case, or one for all): A, or a
@@ -61,6 +64,10 @@ pub struct CompareArgs {
     /// Do not run 'postProcess -func writeCellCentres' when a case has no C field.
     #[arg(long)]
     pub no_postprocess: bool,
+    /// Order of a 6-component orientation in VTK inputs: vtk (xx yy zz xy yz xz, what
+    /// foamToVTK and ParaView write) or openfoam (xx xy xz yy yz zz).
+    #[arg(long, default_value = "vtk")]
+    pub vtk_order: String,
     /// Profile plot like Figs. 9/10 (.png or .svg); the MSE bar chart (Fig. 11) is written
     /// beside it as <stem>-mse.<ext> unless --bar-plot is given.
     #[arg(long)]
@@ -74,6 +81,11 @@ pub struct CompareArgs {
     /// CSV of the profiles at the CT z's (position, label, z, simulated and CT values).
     #[arg(long)]
     pub profiles_out: Option<PathBuf>,
+    /// VTK poly data (.vtp or .vtk) for ParaView, in mesh units: the CT points (series 0,
+    /// A11, A22 of the CT file; A is NaN) and every case's column cells (series k for the
+    /// k-th --case, A as a 9-component tensor), with z_mm and the position index.
+    #[arg(long)]
+    pub vtk_out: Option<PathBuf>,
     /// Generator of the synthetic example: write a CT profile made from the (single)
     /// case's column at the (single) position plus seeded noise, then stop.
     #[arg(long, hide = true)]
@@ -177,8 +189,15 @@ fn reference_profiles(
             .map(|s| parse_position(s))
             .collect::<Result<_>>()?
     };
-    let data = read_case(reference, &field, time, unit, !args.no_postprocess)
-        .with_context(|| format!("reference case {} field {field}", reference.display()))?;
+    let data = read_any_case(
+        reference,
+        &field,
+        time,
+        unit,
+        !args.no_postprocess,
+        order(args)?,
+    )
+    .with_context(|| format!("reference case {} field {field}", reference.display()))?;
     let mut out = Vec::new();
     for pos in positions {
         let at = pos.resolve(&data.scene);
@@ -188,6 +207,12 @@ fn reference_profiles(
         out.push((CtProfile::from_column(&col, data.case.clone()), pos));
     }
     Ok(out)
+}
+
+fn order(args: &CompareArgs) -> Result<SymOrder> {
+    args.vtk_order
+        .parse::<SymOrder>()
+        .map_err(|e| anyhow::anyhow!("--vtk-order: {e}"))
 }
 
 fn surface_for(args: &CompareArgs, case: &CaseData) -> Result<Surface> {
@@ -269,12 +294,14 @@ pub fn run(args: CompareArgs) -> Result<()> {
             bail!("--surface-x3: not finite");
         }
     }
+    order(&args)?;
     let labels = labels(&args)?;
     {
         use super::outputs::{check_all, Kind};
         check_all(&[
             ("--out", args.out.as_deref(), Kind::File),
             ("--profiles-out", args.profiles_out.as_deref(), Kind::File),
+            ("--vtk-out", args.vtk_out.as_deref(), Kind::File),
             ("--plot", args.plot.as_deref(), Kind::Plot),
             ("--bar-plot", args.bar_plot.as_deref(), Kind::Plot),
             ("--synthetic-ct", args.synthetic_ct.as_deref(), Kind::File),
@@ -297,7 +324,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     };
     let mut cases = Vec::new();
     for (c, field) in args.cases.iter().zip(fields(&args)?) {
-        let data = read_case(c, &field, time, unit, !args.no_postprocess)
+        let data = read_any_case(c, &field, time, unit, !args.no_postprocess, order(&args)?)
             .with_context(|| format!("case {} field {field}", c.display()))?;
         if let Some(why) = foamfit::openfoam::run_record::partial(c) {
             eprintln!(
@@ -350,6 +377,10 @@ pub fn run(args: CompareArgs) -> Result<()> {
         .with_context(|| format!("cannot write {}", out.display()))?;
         eprintln!("  wrote {}", out.display());
     }
+    if let Some(out) = &args.vtk_out {
+        foamfit::vtk::write_points(out, &vtk_points(&rows, &cts, &labels, unit))?;
+        eprintln!("  wrote {}", out.display());
+    }
     let bar = args.bar_plot.clone().or_else(|| {
         args.plot.as_ref().map(|p| {
             let stem = p
@@ -398,6 +429,65 @@ fn warn_unfilled(data: &CaseData, col: &foamfit::compare::Column, position: &str
             data.case.display(),
             data.time
         );
+    }
+}
+
+/// The points of `--vtk-out` (see its help), coordinates in mesh units.
+fn vtk_points(
+    rows: &[Row],
+    cts: &[(CtProfile, Position)],
+    labels: &[String],
+    unit: MeshUnit,
+) -> foamfit::vtk::PointSet {
+    let to_mesh = 1.0 / unit.to_mm();
+    let (mut pts, mut series, mut pos, mut z, mut a11, mut a22, mut a) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (p, (ct, position)) in cts.iter().enumerate() {
+        // the CT points on the first case's column (its x1, x2 and surface)
+        let Some(r) = rows.iter().find(|r| r.position == position.name()) else {
+            continue;
+        };
+        let col = &r.cmp.column;
+        let up = col.x3_mm.first().is_none_or(|&x| x >= col.surface_x3_mm);
+        for k in 0..ct.len() {
+            let x3 = col.surface_x3_mm + if up { ct.z_mm[k] } else { -ct.z_mm[k] };
+            pts.push([col.centre_mm[0], col.centre_mm[1], x3].map(|x| x * to_mesh));
+            series.push(0.0);
+            pos.push(p as f64);
+            z.push(ct.z_mm[k]);
+            a11.push(ct.a11[k]);
+            a22.push(ct.a22[k]);
+            a.extend([f64::NAN; 9]);
+        }
+        for r in rows.iter().filter(|r| r.position == position.name()) {
+            let k = labels.iter().position(|l| *l == r.label).unwrap_or(0) + 1;
+            let col = &r.cmp.column;
+            for (i, t) in col.a.iter().enumerate() {
+                pts.push([col.centre_mm[0], col.centre_mm[1], col.x3_mm[i]].map(|x| x * to_mesh));
+                series.push(k as f64);
+                pos.push(p as f64);
+                z.push(col.z_mm[i]);
+                a11.push(t[0]);
+                a22.push(t[3]);
+                a.extend([t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]]);
+            }
+        }
+    }
+    let arr = |name: &str, n_comp: usize, values: Vec<f64>| foamfit::vtk::Array {
+        name: name.into(),
+        n_comp,
+        values,
+    };
+    foamfit::vtk::PointSet {
+        points: pts,
+        arrays: vec![
+            arr("series", 1, series),
+            arr("position", 1, pos),
+            arr("z_mm", 1, z),
+            arr("A11", 1, a11),
+            arr("A22", 1, a22),
+            arr("A", 9, a),
+        ],
     }
 }
 
@@ -631,7 +721,7 @@ fn make_synthetic(args: &CompareArgs, out: &Path, time: TimeSel, unit: MeshUnit)
         .into_iter()
         .next()
         .unwrap_or_else(|| "A".into());
-    let data = read_case(case, &field, time, unit, !args.no_postprocess)
+    let data = read_any_case(case, &field, time, unit, !args.no_postprocess, order(args)?)
         .with_context(|| format!("case {}", case.display()))?;
     let at = pos.resolve(&data.scene);
     let col = extract_column(&data.centres_mm, &data.a, at, surface_for(args, &data)?)?;
