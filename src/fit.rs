@@ -64,6 +64,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
+pub mod lm;
+
 /// Cost of an invalid parameter set (plus the size of the violation). MSE6 of any
 /// orientation tensors is below 4, so every valid point is cheaper.
 pub const PENALTY: f64 = 10.0;
@@ -270,6 +272,43 @@ pub fn spec_from_values(kind: ModelKind, aspect_ratio: f64, x: &[f64]) -> ModelS
     spec
 }
 
+/// Which global + local optimizer pair a fit uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Optimizer {
+    /// The paper's method (Sect. 2.3): a genetic algorithm, then Nelder-Mead.
+    GaNm,
+    /// A smaller genetic algorithm, then Levenberg-Marquardt on the residual vector
+    /// ([`lm`]): the same or lower MSE6 with about a tenth of the evaluations (docs/fit.md).
+    #[default]
+    GaLm,
+}
+
+impl Optimizer {
+    pub fn name(self) -> &'static str {
+        match self {
+            Optimizer::GaNm => "ga-nm",
+            Optimizer::GaLm => "ga-lm",
+        }
+    }
+}
+
+impl fmt::Display for Optimizer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Optimizer {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "ga-nm" => Ok(Optimizer::GaNm),
+            "ga-lm" => Ok(Optimizer::GaLm),
+            _ => Err(format!("unknown optimizer '{s}' (expected ga-lm or ga-nm)")),
+        }
+    }
+}
+
 /// Optimizer effort.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Budget {
@@ -298,9 +337,19 @@ impl Budget {
     }
 
     /// The settings for a model with `dim` parameters.
-    pub fn settings(self, dim: usize) -> BudgetSettings {
+    pub fn settings(self, dim: usize, optimizer: Optimizer) -> BudgetSettings {
         let d = dim;
-        match self {
+        if optimizer == Optimizer::GaLm {
+            return self.lm_settings(d);
+        }
+        let lm = BudgetSettings {
+            optimizer,
+            lm_starts: 0,
+            lm_max_iters: 0,
+            realization_lm_iters: 0,
+            ..self.lm_settings(d)
+        };
+        let nm = match self {
             Budget::Quick => BudgetSettings {
                 population: 8 + 4 * d,
                 generations: 5 + 2 * d,
@@ -309,6 +358,8 @@ impl Budget {
                 nm_restarts: 0,
                 realization_nm_iters: 10 * d as u64,
                 realization_ga: false,
+
+                ..lm
             },
             Budget::Default => BudgetSettings {
                 population: 12 + 6 * d,
@@ -318,6 +369,8 @@ impl Budget {
                 nm_restarts: 2,
                 realization_nm_iters: 15 * d as u64,
                 realization_ga: false,
+
+                ..lm
             },
             Budget::Thorough => BudgetSettings {
                 population: 20 + 10 * d,
@@ -327,7 +380,32 @@ impl Budget {
                 nm_restarts: 2,
                 realization_nm_iters: 150 * d as u64,
                 realization_ga: true,
+                ..lm
             },
+        };
+        BudgetSettings { optimizer, ..nm }
+    }
+
+    /// `ga-lm`: the GA only has to land in the right basin (Levenberg-Marquardt converges
+    /// from there in tens of iterations), so it is a third to a fifth the size.
+    fn lm_settings(self, d: usize) -> BudgetSettings {
+        let (population, generations, lm_starts, lm_max_iters, realization_lm_iters) = match self {
+            Budget::Quick => (4 + 2 * d, 2 + d / 2, 1, 20, 4),
+            Budget::Default => (6 + 2 * d, 3 + d / 2, 2, 40, 6),
+            Budget::Thorough => (20 + 10 * d, 20 + 5 * d, 4, 200, 40),
+        };
+        BudgetSettings {
+            optimizer: Optimizer::GaLm,
+            population,
+            generations,
+            nm_starts: 0,
+            nm_max_iters: 0,
+            nm_restarts: 0,
+            realization_nm_iters: 0,
+            realization_ga: self == Budget::Thorough,
+            lm_starts,
+            lm_max_iters,
+            realization_lm_iters,
         }
     }
 }
@@ -355,6 +433,7 @@ impl FromStr for Budget {
 /// The optimizer settings of one model's fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BudgetSettings {
+    pub optimizer: Optimizer,
     pub population: usize,
     pub generations: usize,
     /// Nelder-Mead runs from the best distinct GA points (in parallel).
@@ -366,6 +445,12 @@ pub struct BudgetSettings {
     pub realization_nm_iters: u64,
     /// Whether each per-realization fit also runs a (half-size) GA first.
     pub realization_ga: bool,
+    /// `ga-lm`: Levenberg-Marquardt runs from the best distinct GA points and the seeds.
+    pub lm_starts: usize,
+    /// `ga-lm`: iterations of each run (one Jacobian and one or two trial steps each).
+    pub lm_max_iters: usize,
+    /// `ga-lm`: iterations of each per-realization fit.
+    pub realization_lm_iters: usize,
 }
 
 /// Progress reporting (the CLI draws a progress bar with it).
@@ -633,15 +718,28 @@ impl<'a> Objective<'a> {
 
     /// One evaluation: validity checks, one solve, MSE6.
     pub fn evaluate(&self, spec: &ModelSpec) -> Outcome {
+        self.evaluate_states(spec).0
+    }
+
+    /// [`Objective::evaluate`], with the solved states at the data times when valid (the
+    /// residuals of Levenberg-Marquardt, [`lm`]).
+    pub fn evaluate_states(&self, spec: &ModelSpec) -> (Outcome, Option<Vec<SymTensor>>) {
+        match self.check_and_solve(spec) {
+            Ok((outcome, states)) => (outcome, Some(states)),
+            Err(outcome) => (outcome, None),
+        }
+    }
+
+    fn check_and_solve(&self, spec: &ModelSpec) -> Result<(Outcome, Vec<SymTensor>), Outcome> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         self.progress.advance(1);
         // Parameter bounds first (cheap).
         if self.kind.uses_ci() && !(spec.ci >= 0.0 && spec.ci.is_finite()) {
-            return Outcome::Invalid {
+            return Err(Outcome::Invalid {
                 what: Violation::Bounds,
                 reason: format!("C_I = {} < 0", spec.ci),
                 violation: (-spec.ci).max(0.0),
-            };
+            });
         }
         if self.kind.uses_kappa() && !(spec.kappa > 0.0 && spec.kappa <= 1.0) {
             let v = if spec.kappa > 1.0 {
@@ -649,21 +747,21 @@ impl<'a> Objective<'a> {
             } else {
                 (-spec.kappa).max(0.0)
             };
-            return Outcome::Invalid {
+            return Err(Outcome::Invalid {
                 what: Violation::Bounds,
                 reason: format!("kappa = {} outside (0, 1]", spec.kappa),
                 violation: if v.is_finite() { v } else { 1e6 },
-            };
+            });
         }
         if let Err(e) = spec.validate() {
             // The new families' bounds (D >= 0, C_M and Omega in [0, 1], 0 <= alpha < 1,
             // beta >= 0); C_I and kappa are checked above with a graded violation.
             if !self.kind.uses_b() && !self.kind.uses_kappa() {
-                return Outcome::Invalid {
+                return Err(Outcome::Invalid {
                     what: Violation::Bounds,
                     reason: e.to_string(),
                     violation: 1.0,
-                };
+                });
             }
         }
         if self.kind.uses_d() && !(spec.d[1] <= spec.d[0] && spec.d[2] <= spec.d[1]) {
@@ -672,14 +770,14 @@ impl<'a> Objective<'a> {
             // eigenvalues together from both sides and the rate flips at every crossing: a
             // sliding mode (D = (1, 0, 4) from A0 near e1e1 in shear: 2.1 million RHS
             // evaluations for 146 s at rtol 1e-6, against 1,100 for D = (1, 4, 0)).
-            return Outcome::Invalid {
+            return Err(Outcome::Invalid {
                 what: Violation::Bounds,
                 reason: format!(
                     "MRD needs D1 >= D2 >= D3, got {} {} {}",
                     spec.d[0], spec.d[1], spec.d[2]
                 ),
                 violation: (spec.d[1] - spec.d[0]).max(0.0) + (spec.d[2] - spec.d[1]).max(0.0),
-            };
+            });
         }
         if self.kind.uses_cm() {
             // iARD's C = C_I (I - C_M Lt) depends only on the (constant) flow: its smallest
@@ -694,57 +792,60 @@ impl<'a> Objective<'a> {
             if self.setup.flow.shear_rate() > 0.0 {
                 let lmin = iard.diffusion_tensor(&self.setup.flow).min_eigenvalue();
                 if lmin < -C_PSD_TOL {
-                    return Outcome::Invalid {
+                    return Err(Outcome::Invalid {
                         what: Violation::DiffusionNotPsd,
                         reason: format!(
                             "iARD diffusion tensor C not positive semi-definite in this flow (smallest eigenvalue {lmin:.3e})"
                         ),
                         violation: -lmin,
-                    };
+                    });
                 }
             }
         }
         if self.kind.uses_b() && spec.b[0] < 0.0 {
-            return Outcome::Invalid {
+            return Err(Outcome::Invalid {
                 what: Violation::Bounds,
                 reason: format!("b1 = {} < 0 makes C indefinite at A0", spec.b[0]),
                 violation: -spec.b[0],
-            };
+            });
         }
         let states = match self.trajectory(spec) {
             Ok(s) => s,
             Err(e) => {
-                return Outcome::Invalid {
+                return Err(Outcome::Invalid {
                     what: Violation::Solve,
                     reason: e.to_string(),
                     violation: 0.0,
-                }
+                })
             }
         };
         if self.kind.uses_b() {
             let worst = -self.diffusion_deficit(spec, &states);
             if worst < -C_PSD_TOL {
-                return Outcome::Invalid {
+                return Err(Outcome::Invalid {
                     what: Violation::DiffusionNotPsd,
                     reason: format!(
                         "diffusion tensor C not positive semi-definite along the trajectory (smallest eigenvalue {worst:.3e})"
                     ),
                     violation: -worst,
-                };
+                });
             }
         }
         let (mse6, per_component) = mse6_of(&states, &self.target.data);
         if !mse6.is_finite() {
-            return Outcome::Invalid {
+            return Err(Outcome::Invalid {
                 what: Violation::Solve,
                 reason: "MSE6 is not finite".into(),
                 violation: 0.0,
-            };
+            });
         }
-        Outcome::Valid {
-            mse6,
-            per_component,
-        }
+        Ok((
+            Outcome::Valid {
+                mse6,
+                per_component,
+            },
+            states,
+        ))
     }
 
     /// `max(0, -min lambda_min(C(A)))` over `states`: how much `C` (ARD-RSC) misses being
@@ -779,10 +880,19 @@ impl<'a> Objective<'a> {
     /// [`REPAIR_ITERATIONS`] times. This puts the active constraint `lambda_min(C) = 0`
     /// inside the search space instead of behind a penalty. Returns the (repaired) spec.
     pub fn evaluate_repaired(&self, spec: &ModelSpec) -> (ModelSpec, Outcome) {
+        let (spec, out, _) = self.evaluate_repaired_states(spec);
+        (spec, out)
+    }
+
+    /// [`Objective::evaluate_repaired`] with the solved states of a valid point.
+    pub fn evaluate_repaired_states(
+        &self,
+        spec: &ModelSpec,
+    ) -> (ModelSpec, Outcome, Option<Vec<SymTensor>>) {
         let mut spec = *spec;
         if !self.kind.uses_b() {
-            let out = self.evaluate(&spec);
-            return (spec, out);
+            let (out, states) = self.evaluate_states(&spec);
+            return (spec, out, states);
         }
         // Pre-repair on the data's states (close to the model's, and free: no solve).
         if spec.b[0] >= 0.0 && spec.b.iter().all(|b| b.is_finite()) {
@@ -791,7 +901,7 @@ impl<'a> Objective<'a> {
                 spec.b[0] += deficit * (1.0 + 1e-6) + 2.0 * C_PSD_TOL;
             }
         }
-        let mut out = self.evaluate(&spec);
+        let (mut out, mut states) = self.evaluate_states(&spec);
         for _ in 0..REPAIR_ITERATIONS {
             match out {
                 Outcome::Invalid {
@@ -800,12 +910,12 @@ impl<'a> Objective<'a> {
                     ..
                 } => {
                     spec.b[0] += violation * (1.0 + 1e-6) + 2.0 * C_PSD_TOL;
-                    out = self.evaluate(&spec);
+                    (out, states) = self.evaluate_states(&spec);
                 }
                 _ => break,
             }
         }
-        (spec, out)
+        (spec, out, states)
     }
 
     /// The spec a unit-cube point stands for (after the repair of
@@ -1052,8 +1162,8 @@ pub fn ga_integrator(opts: &IntegratorOptions) -> IntegratorOptions {
     }
 }
 
-/// GA + Nelder-Mead on one objective. `seeds` are physical parameter vectors. The result
-/// is never worse (in the objective's cost) than the best seed.
+/// The fit of one objective with `settings.optimizer`. `seeds` are physical parameter
+/// vectors. The result is never worse (in the objective's cost) than the best seed.
 pub fn optimize(
     obj: &Objective<'_>,
     seeds: &[Vec<f64>],
@@ -1061,9 +1171,21 @@ pub fn optimize(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Candidate, FitError> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let zseeds: Vec<Vec<f64>> = seeds.iter().map(|x| obj.encode(x)).collect();
-    let d = obj.dim() as u64;
+    match settings.optimizer {
+        Optimizer::GaNm => optimize_ga_nm(obj, seeds, settings, seed, progress),
+        Optimizer::GaLm => optimize_ga_lm(obj, seeds, settings, seed, progress),
+    }
+}
+
+/// The GA of either optimizer, at the looser [`ga_integrator`]; the final population,
+/// best first.
+fn global_stage(
+    obj: &Objective<'_>,
+    zseeds: &[Vec<f64>],
+    settings: &BudgetSettings,
+    rng: &mut ChaCha8Rng,
+    progress: &dyn Progress,
+) -> Vec<Candidate> {
     progress.stage(
         "GA",
         (settings.population * (settings.generations + 1)) as u64,
@@ -1073,13 +1195,82 @@ pub fn optimize(
         ..*obj.setup
     };
     let ga_obj = obj.with_setup(&ga_setup);
-    let pop = genetic_algorithm(
+    genetic_algorithm(
         &ga_obj,
-        &zseeds,
+        zseeds,
         settings.population,
         settings.generations,
-        &mut rng,
+        rng,
+    )
+}
+
+/// GA + Levenberg-Marquardt: LM runs (in parallel) from the best distinct GA points and
+/// from every seed, so the result is never worse than a seed.
+fn optimize_ga_lm(
+    obj: &Objective<'_>,
+    seeds: &[Vec<f64>],
+    settings: &BudgetSettings,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Candidate, FitError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let zseeds: Vec<Vec<f64>> = seeds.iter().map(|x| obj.encode(x)).collect();
+    let pop = global_stage(obj, &zseeds, settings, &mut rng, progress);
+    let mut picked: Vec<Vec<f64>> = Vec::new();
+    for c in &pop {
+        if picked.len() >= settings.lm_starts.max(1) {
+            break;
+        }
+        if c.cost < PENALTY && picked.iter().all(|z| distance(z, &c.z) > 0.05) {
+            picked.push(c.z.clone());
+        }
+    }
+    let mut starts: Vec<Vec<f64>> = picked.iter().map(|z| obj.decode(z)).collect();
+    for x in seeds {
+        if !starts.iter().any(|s| s == x) {
+            starts.push(x.clone());
+        }
+    }
+    let d = obj.dim() as u64;
+    progress.stage(
+        "Levenberg-Marquardt",
+        starts.len() as u64 * settings.lm_max_iters as u64 * (d + 2),
     );
+    let mut all: Vec<Candidate> = starts
+        .par_iter()
+        .filter_map(|x| lm::levenberg_marquardt(obj, x, settings.lm_max_iters))
+        .map(|r| r.best)
+        .collect();
+    sort_candidates(&mut all);
+    match all.into_iter().next() {
+        Some(c) => Ok(c),
+        None => {
+            let reason = match pop.first() {
+                Some(c) => match obj.resolve_z(&c.z).1 {
+                    Outcome::Invalid { reason, .. } => reason,
+                    Outcome::Valid { .. } => "unknown".into(),
+                },
+                None => "empty population".into(),
+            };
+            Err(FitError::NoValid(reason))
+        }
+    }
+}
+
+/// GA + Nelder-Mead on one objective (the paper's method). `seeds` are physical
+/// parameter vectors. The result is never worse (in the objective's cost) than the best
+/// seed.
+fn optimize_ga_nm(
+    obj: &Objective<'_>,
+    seeds: &[Vec<f64>],
+    settings: &BudgetSettings,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Candidate, FitError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let zseeds: Vec<Vec<f64>> = seeds.iter().map(|x| obj.encode(x)).collect();
+    let d = obj.dim() as u64;
+    let pop = global_stage(obj, &zseeds, settings, &mut rng, progress);
     // Nelder-Mead from the best distinct points, costs re-evaluated with the objective's
     // integrator.
     let mut picked: Vec<Vec<f64>> = Vec::new();
@@ -1283,6 +1474,7 @@ pub struct FitOptions {
     pub kind: ModelKind,
     pub setup: FitSetup,
     pub budget: Budget,
+    pub optimizer: Optimizer,
     pub seed: u64,
     /// Whether to fit each realization on its own too (needs at least 2).
     pub realizations: bool,
@@ -1339,12 +1531,33 @@ fn finish_fit(
     }
 }
 
-/// Fits one model (and its nested models) to one target.
+/// Fits one model (and its nested models) to one target with the default optimizer.
 pub fn fit_target(
     kind: ModelKind,
     setup: &FitSetup,
     target: &Target,
     budget: Budget,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<ModelFit>, FitError> {
+    fit_target_with(
+        kind,
+        setup,
+        target,
+        budget,
+        Optimizer::default(),
+        seed,
+        progress,
+    )
+}
+
+/// Fits one model (and its nested models) to one target.
+pub fn fit_target_with(
+    kind: ModelKind,
+    setup: &FitSetup,
+    target: &Target,
+    budget: Budget,
+    optimizer: Optimizer,
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Vec<ModelFit>, FitError> {
@@ -1357,7 +1570,7 @@ pub fn fit_target(
             .map(|f| vec![embed(&f.spec, k)])
             .unwrap_or_default();
         let stage_budget = if k == kind { budget } else { budget.nested() };
-        let settings = stage_budget.settings(obj.dim());
+        let settings = stage_budget.settings(obj.dim(), optimizer);
         let best = optimize(
             &obj,
             &seeds,
@@ -1404,11 +1617,12 @@ pub fn fit_ensemble(
 ) -> Result<FitResult, FitError> {
     let started = Instant::now();
     let mean = Target::from_series(&ensemble.mean_series())?;
-    let fits = fit_target(
+    let fits = fit_target_with(
         opts.kind,
         &opts.setup,
         &mean,
         opts.budget,
+        opts.optimizer,
         opts.seed,
         progress,
     )?;
@@ -1441,10 +1655,11 @@ pub fn fit_ensemble(
             .map(Target::from_series)
             .collect::<Result<Vec<_>, _>>()?;
         let z_best = obj.encode(&x);
-        progress.stage(
-            "realizations",
-            targets.len() as u64 * settings.realization_nm_iters * 2,
-        );
+        let planned = match settings.optimizer {
+            Optimizer::GaNm => settings.realization_nm_iters * 2,
+            Optimizer::GaLm => settings.realization_lm_iters as u64 * (obj.dim() as u64 + 2),
+        };
+        progress.stage("realizations", targets.len() as u64 * planned);
         let results = targets
             .par_iter()
             .enumerate()
@@ -1471,7 +1686,18 @@ pub fn fit_ensemble(
                         }
                     }
                 }
-                let r = nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?;
+                let r = match settings.optimizer {
+                    Optimizer::GaNm => {
+                        nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?
+                    }
+                    Optimizer::GaLm => {
+                        let x0 = o.decode(&start.z);
+                        match lm::levenberg_marquardt(&o, &x0, settings.realization_lm_iters) {
+                            Some(r) if r.best.cost < start.cost => r.best,
+                            _ => start.clone(),
+                        }
+                    }
+                };
                 let spec = o.resolve_z(&r.z).0;
                 Ok((
                     RealizationFit {
@@ -1521,7 +1747,9 @@ pub fn fit_ensemble(
 
 /// The budget settings of the requested model.
 pub fn budget_settings(opts: &FitOptions) -> Result<BudgetSettings, FitError> {
-    Ok(opts.budget.settings(param_defs(opts.kind)?.len()))
+    Ok(opts
+        .budget
+        .settings(param_defs(opts.kind)?.len(), opts.optimizer))
 }
 
 #[cfg(test)]

@@ -101,6 +101,7 @@ fn fits_are_deterministic_for_a_seed() {
         kind: ModelKind::FolgarTucker,
         setup: setup(),
         budget: Budget::Quick,
+        optimizer: Default::default(),
         seed: 11,
         realizations: true,
     };

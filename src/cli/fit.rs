@@ -5,7 +5,7 @@ use clap::Args;
 use foamfit::closure::ClosureKind;
 use foamfit::fit::{
     default_integrator, fit_ensemble, param_defs, Budget, FitOptions, FitResult, FitSetup,
-    ModelFit, Probe, Progress,
+    ModelFit, Optimizer, Probe, Progress,
 };
 use foamfit::integrate::Scheme;
 use foamfit::kinematics::VelocityGradient;
@@ -60,6 +60,11 @@ pub struct FitArgs {
     /// Optimizer effort: quick, default or thorough.
     #[arg(long, default_value = "default")]
     pub budget: Budget,
+    /// Optimizer: ga-lm (a small genetic algorithm, then Levenberg-Marquardt on the
+    /// residuals; the default: same or lower MSE6 in about a tenth of the evaluations) or
+    /// ga-nm (the paper's genetic algorithm, then Nelder-Mead).
+    #[arg(long, default_value = "ga-lm")]
+    pub optimizer: Optimizer,
     /// Simple shear rate G in 1/s, meaning L21 = G. [default: 1]
     #[arg(long, allow_hyphen_values = true, conflicts_with = "velocity_gradient")]
     pub shear_rate: Option<f64>,
@@ -94,7 +99,9 @@ const FIT_HELP: &str = "\
 Objective (paper Sect. 2.3): the model is solved from A0 = the first row of the averaged
 data over the data's time span; MSE6 is the squared error of A11, A12, A13, A22, A23, A33 at
 every data time, averaged over times and components, unweighted. The optimizer is a genetic
-algorithm (population evaluated in parallel) followed by Nelder-Mead. RSC is seeded with the
+algorithm (population evaluated in parallel) followed by a local search: Levenberg-Marquardt
+on the 6 x N residuals with a parallel finite-difference Jacobian (--optimizer ga-lm, the
+default), or the paper's Nelder-Mead after a larger GA (--optimizer ga-nm). RSC is seeded with the
 fitted FT, ARD-RSC with the fitted RSC, MRD and iARD-RPR with the fitted FT (which they
 contain), so the larger model is never worse. pARD-RPR contains no smaller model; it is
 seeded near FT (Omega 1/2, alpha = beta = 0) without that guarantee.
@@ -314,19 +321,40 @@ fn record(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> 
     );
     let mut opt = toml::Table::new();
     opt.insert("global".into(), s("genetic algorithm (tournament 3, SBX eta 15, polynomial mutation eta 20, elitism), rayon-parallel population"));
-    opt.insert(
-        "local".into(),
-        s("Nelder-Mead (argmin 0.10) in the unit-cube coordinates"),
-    );
     let st = &res.settings;
+    opt.insert("name".into(), s(st.optimizer.name()));
+    let counts: Vec<(&str, i64)> = match st.optimizer {
+        Optimizer::GaNm => {
+            opt.insert(
+                "local".into(),
+                s("Nelder-Mead (argmin 0.10) in the unit-cube coordinates"),
+            );
+            vec![
+                ("nm_starts", st.nm_starts as i64),
+                ("nm_max_iters", st.nm_max_iters as i64),
+                ("nm_restarts", st.nm_restarts as i64),
+                ("realization_nm_iters", st.realization_nm_iters as i64),
+            ]
+        }
+        Optimizer::GaLm => {
+            opt.insert(
+                "local".into(),
+                s("Levenberg-Marquardt on the 6 x N residuals, forward-difference Jacobian (parallel), in scaled physical coordinates"),
+            );
+            vec![
+                ("lm_starts", st.lm_starts as i64),
+                ("lm_max_iters", st.lm_max_iters as i64),
+                ("realization_lm_iters", st.realization_lm_iters as i64),
+            ]
+        }
+    };
     for (key, v) in [
         ("population", st.population as i64),
         ("generations", st.generations as i64),
-        ("nm_starts", st.nm_starts as i64),
-        ("nm_max_iters", st.nm_max_iters as i64),
-        ("nm_restarts", st.nm_restarts as i64),
-        ("realization_nm_iters", st.realization_nm_iters as i64),
-    ] {
+    ]
+    .into_iter()
+    .chain(counts)
+    {
         opt.insert(key.into(), Value::Integer(v));
     }
     let integ = &setup.integrator;
@@ -586,6 +614,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         kind: args.model,
         setup,
         budget: args.budget,
+        optimizer: args.optimizer,
         seed: args.seed,
         realizations: !args.no_realizations,
     };
@@ -597,7 +626,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         s => format!("{s} (dt {})", integrator.dt),
     };
     eprintln!(
-        "foamfit fit: {} on {} file(s), aspect ratio {} -> {:.5} ({}), closure {}, L = {}, {}, budget {}, seed {}",
+        "foamfit fit: {} on {} file(s), aspect ratio {} -> {:.5} ({}), closure {}, L = {}, {}, optimizer {}, budget {}, seed {}",
         args.model,
         ens.members.len(),
         args.aspect_ratio,
@@ -606,6 +635,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         args.closure,
         flow,
         scheme,
+        args.optimizer,
         args.budget,
         args.seed
     );
