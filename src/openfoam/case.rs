@@ -41,11 +41,13 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
+use super::case_dir::{write_case_dir, CaseDirError};
 use super::dict::{Dict, FoamFileWriter, Value};
 use super::error::FoamError;
+use super::plugin::{AnisotropicViscosity, FiberOrientation, MatrixViscosity};
 use crate::closure::ClosureKind;
 use crate::material::{pipes_viscosities, Equivalent};
-use crate::model::{ModelKind, ModelSpec};
+use crate::model::ModelSpec;
 use crate::params::Params;
 
 /// File name of the plugin library (built by `scripts/build-plugin.sh`).
@@ -326,10 +328,10 @@ pub struct CaseSummary {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
-    #[error("{}: exists; pass --force to replace it", .0.display())]
-    Exists(PathBuf),
-    #[error("{}: exists and is not an OpenFOAM case (no system/controlDict) nor empty; refusing to replace it even with --force", .0.display())]
-    NotACase(PathBuf),
+    /// The case directory's policy refused (exists without --force, not foamfit's, a
+    /// user's files in it) or failed ([`super::case_dir`]).
+    #[error(transparent)]
+    Dir(#[from] CaseDirError),
     #[error("the plugin library {} does not exist: build it with scripts/build-plugin.sh (or point {PLUGIN_DIR_ENV} at the folder holding lib/{PLUGIN_LIBRARY})", .0.display())]
     PluginMissing(PathBuf),
     #[error("parameters: {0}")]
@@ -391,19 +393,6 @@ pub(crate) fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     Ok(spec)
 }
 
-/// The plugin's model name.
-pub fn plugin_model_name(kind: ModelKind) -> &'static str {
-    match kind {
-        ModelKind::Jeffery => "Jeffery",
-        ModelKind::FolgarTucker => "FT",
-        ModelKind::Rsc => "RSC",
-        ModelKind::ArdRsc => "ARD-RSC",
-        ModelKind::Mrd => "MRD",
-        ModelKind::IardRpr => "iARD-RPR",
-        ModelKind::PardRpr => "pARD-RPR",
-    }
-}
-
 fn header_banner(what: &str) -> String {
     format!(
         "foamfit {}: simple-shear cuboid (paper Sect. 3.3.1)\n{what}\nWritten by `foamfit prepare cuboid`; regenerate rather than edit.",
@@ -418,10 +407,9 @@ fn file(class: &str, location: &str, object: &str, what: &str, body: Dict) -> Fo
         .body(body)
 }
 
-/// Writes the cuboid case into `dir`. An existing `dir` is replaced only with `force`,
-/// and only if it is empty or an OpenFOAM case (has `system/controlDict`). The case is
-/// written into a temporary sibling directory first and renamed into place, so a failure
-/// leaves any existing case untouched.
+/// Writes the cuboid case into `dir` under the case-directory policy
+/// ([`super::case_dir`]: built beside and renamed into place; an existing case replaced
+/// only with `force` and only if foamfit wrote it and nothing of a user's is in it).
 pub fn write_cuboid(
     dir: &Path,
     spec: &CuboidSpec,
@@ -439,48 +427,14 @@ pub fn write_cuboid(
             "fiber.volume_fraction: the anisotropic viscosity (eq. 11) needs it".into(),
         ));
     }
-    let mut replaced = false;
-    if dir.exists() {
-        if !force {
-            return Err(CaseError::Exists(dir.to_path_buf()));
-        }
-        let is_case = dir.join("system").join("controlDict").is_file();
-        let is_empty = dir.is_dir() && fs::read_dir(dir).map_err(io_err(dir))?.next().is_none();
-        if !(is_case || is_empty) {
-            return Err(CaseError::NotACase(dir.to_path_buf()));
-        }
-        replaced = true;
-    }
-
-    // Build beside the target, then swap.
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| CaseError::Settings(format!("{}: not a directory name", dir.display())))?;
-    fs::create_dir_all(&parent).map_err(io_err(&parent))?;
-    let tmp = parent.join(format!(".{name}.foamfit-tmp-{}", std::process::id()));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
-    }
-    let result = write_cuboid_files(&tmp, spec, source, &model);
-    let files = match result {
-        Ok(f) => f,
-        Err(e) => {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(e);
-        }
-    };
-    if replaced {
-        if let Err(e) = fs::remove_dir_all(dir) {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-    }
-    fs::rename(&tmp, dir).map_err(io_err(dir))?;
+    let mut files = Vec::new();
+    let replaced = write_case_dir(dir, force, |root| {
+        files = write_cuboid_files(root, spec, source, &model)?
+            .into_iter()
+            .filter_map(|p| p.strip_prefix(root).ok().map(|r| dir.join(r)))
+            .collect();
+        Ok::<(), CaseError>(())
+    })?;
     let nu_implicit = implicit_viscosity(spec, params);
     Ok(CaseSummary {
         dir: dir.to_path_buf(),
@@ -493,41 +447,18 @@ pub fn write_cuboid(
         n_steps: spec.n_steps(),
         params_sha256: source.sha256(),
         replaced,
-        files: files
-            .into_iter()
-            .filter_map(|p| p.strip_prefix(&tmp).ok().map(|r| dir.join(r)))
-            .collect(),
+        files,
     })
 }
 
-/// Factor on [`max_directional_viscosity`] for the implicit viscosity.
-pub const STABILITY_MARGIN: f64 = 1.1;
-
-/// The largest directional viscosity `mu = (D : tau(A, D)) / (2 D : D)` of eqs. 9-11 over
-/// all orientation states `A = <p p>` and traceless `D`, for the exact fourth-order tensor
-/// `A4 = <p p p p>`. With trace-free `D`, `D : tau = c1 X + 4 c3 Y + 2 eta23 D:D` where
-/// `c1 = eta11 - 4 eta12 + eta23`, `c3 = eta12 - eta23`, `X = D:A4:D = <(p.D.p)^2>` and
-/// `Y = tr(A D D) = <|D p|^2>`; `0 <= X <= Y <= 2/3 D:D` (Cauchy-Schwarz, and the largest
-/// squared eigenvalue of a traceless `D`), so
-/// `mu <= eta23 + max(c1 + 4 c3, 4 c3, 0)/3`, reached by aligned fibers under extension
-/// along them when `c1 + 4 c3` is the largest.
-pub fn max_directional_viscosity(eta: &crate::material::PipesViscosities) -> f64 {
-    let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
-    let c3 = eta.eta12 - eta.eta23;
-    eta.eta23 + (c1 + 4.0 * c3).max(4.0 * c3).max(0.0) / 3.0
-}
+pub use super::plugin::{max_directional_viscosity, STABILITY_MARGIN};
 
 /// transportProperties nu: with the fiber stress [`STABILITY_MARGIN`] times the largest
 /// directional viscosity (unless `nu_implicit` is given), else the matrix's.
 fn implicit_viscosity(spec: &CuboidSpec, params: &Params) -> f64 {
     match (spec.viscosity, params.fiber.volume_fraction) {
         (Viscosity::Anisotropic, Some(phi)) => spec.nu_implicit.unwrap_or_else(|| {
-            STABILITY_MARGIN
-                * max_directional_viscosity(&pipes_viscosities(
-                    spec.nu_matrix,
-                    phi,
-                    params.fiber.aspect_ratio,
-                ))
+            super::plugin::implicit_viscosity(spec.nu_matrix, phi, params.fiber.aspect_ratio)
         }),
         _ => spec.nu_matrix,
     }
@@ -670,64 +601,44 @@ fn control_dict(
             format!("the geometric aspect ratio r = {r} as it is (equivalent = \"none\")")
         }
     };
-    let mut fo = Dict::new()
-        .entry("type", Value::word("fiberOrientation"))
-        .entry("libs", libs.clone())
-        .blank()
-        .entry("field", Value::word("A"))
-        .entry("U", Value::word("U"))
-        .entry("phi", Value::word("phi"))
-        .blank()
-        .comment(format!(
-            "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
-            source.path.display(),
-            source.sha256()
-        ))
-        .entry("model", Value::word(plugin_model_name(model.kind)))
-        .comment(format!(
-            "Effective aspect ratio (what the model uses): {rule}"
-        ))
-        .entry("aspectRatio", model.aspect_ratio);
-    if model.kind.uses_ci() {
-        fo.push_entry("CI", model.ci);
-    }
-    if model.kind.uses_kappa() {
-        fo.push_entry("kappa", model.kappa);
-    }
-    if model.kind.uses_b() {
-        fo.push_entry("b", Value::list(model.b));
-    }
-    if model.kind.uses_d() {
-        fo.push_entry("D", Value::list(model.d));
-    }
-    if model.kind.uses_cm() {
-        fo.push_entry("CM", model.cm);
-    }
-    if model.kind.uses_omega() {
-        fo.push_entry("Omega", model.omega);
-    }
-    if model.kind.uses_rpr() {
-        fo.push_entry("alpha", model.alpha);
-        fo.push_entry("beta", model.beta);
-    }
-    fo = fo
-        .blank()
-        .comment(
-            "Clip negative eigenvalues and renormalise after each step (explicit Euler from\n\
-             diag(1,0,0) leaves the positive semi-definite set by about -dt^2 in the first\n\
-             step); foamfit crosscheck integrates with the same setting (--project).",
-        )
-        .entry(
-            "projection",
-            Value::word(if spec.projection { "on" } else { "off" }),
-        );
+    let mut object = FiberOrientation::new(vec![lib.clone()], "A", *model);
+    object.projection = spec.projection;
     if spec.max_strain_per_substep > 0.0 {
-        fo = fo
-            .comment(
+        object.max_strain_per_substep = Some(spec.max_strain_per_substep);
+    }
+    let mut fo = object
+        .to_dict()
+        .before("field", Dict::new().blank())
+        .before(
+            "model",
+            Dict::new().blank().comment(format!(
+                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
+                source.path.display(),
+                source.sha256()
+            )),
+        )
+        .before(
+            "aspectRatio",
+            Dict::new().comment(format!(
+                "Effective aspect ratio (what the model uses): {rule}"
+            )),
+        )
+        .before(
+            "projection",
+            Dict::new().blank().comment(
+                "Clip negative eigenvalues and renormalise after each step (explicit Euler from\n\
+                 diag(1,0,0) leaves the positive semi-definite set by about -dt^2 in the first\n\
+                 step); foamfit crosscheck integrates with the same setting (--project).",
+            ),
+        );
+    if object.substeps() {
+        fo = fo.before(
+            "maxStrainPerSubstep",
+            Dict::new().comment(
                 "RK4 sub-steps of the source, at most this strain dt|L| each\n\
                  (--max-strain-per-substep; foamfit crosscheck then checks against dopri5)",
-            )
-            .entry("maxStrainPerSubstep", spec.max_strain_per_substep);
+            ),
+        );
     }
     let n_steps = spec.n_steps();
     let end_time = n_steps as f64 * spec.dt;
@@ -957,25 +868,37 @@ fn fv_options(spec: &CuboidSpec, params: &Params) -> Result<FoamFileWriter, Case
     let phi = params.fiber.volume_fraction.ok_or_else(|| {
         CaseError::Params("fiber.volume_fraction: the anisotropic viscosity needs it".into())
     })?;
-    let coeffs = Dict::new()
-        .entry("fields", Value::list(["U"]))
-        .entry("A", Value::word("A"))
-        .entry("volumeFraction", phi)
-        .comment("Geometric aspect ratio l/d (eq. 11 uses it, not the effective one)")
-        .entry("aspectRatio", params.fiber.aspect_ratio)
-        .comment("Matrix viscosity nu_M, m2/s (1000 Pa s / 1000 kg/m3)")
-        .entry("nu", spec.nu_matrix)
+    let option = AnisotropicViscosity {
+        fields: vec!["U".into()],
+        a: "A".into(),
+        volume_fraction: phi,
+        aspect_ratio: params.fiber.aspect_ratio,
+        phase: None,
+        matrix: MatrixViscosity::Constant {
+            nu: spec.nu_matrix,
+            nu_implicit: None,
+        },
+    };
+    let mut fiber = option
+        .to_dict()
+        .before("anisotropicViscosityCoeffs", Dict::new().blank());
+    let coeffs = fiber
+        .sub_mut("anisotropicViscosityCoeffs")
+        .expect("to_dict writes the coefficients");
+    *coeffs = std::mem::take(coeffs)
+        .before(
+            "aspectRatio",
+            Dict::new()
+                .comment("Geometric aspect ratio l/d (eq. 11 uses it, not the effective one)"),
+        )
+        .before(
+            "nu",
+            Dict::new().comment("Matrix viscosity nu_M, m2/s (1000 Pa s / 1000 kg/m3)"),
+        )
         .comment("nuImplicit: not given, read from transportProperties (nu)");
     let body = Dict::new()
         .comment("Anisotropic (Pipes) viscosity of the suspension, paper eqs. 9-11")
-        .sub(
-            "fiberViscosity",
-            Dict::new()
-                .entry("type", Value::word("anisotropicViscosity"))
-                .entry("active", Value::word("yes"))
-                .blank()
-                .sub("anisotropicViscosityCoeffs", coeffs),
-        );
+        .sub("fiberViscosity", fiber);
     Ok(file(
         "dictionary",
         "constant",
@@ -1103,17 +1026,17 @@ mod tests {
         // Existing: refused, then replaced with force.
         assert!(matches!(
             write_cuboid(&dir, &spec, &source(), false),
-            Err(CaseError::Exists(_))
+            Err(CaseError::Dir(CaseDirError::Exists(_)))
         ));
         let s = write_cuboid(&dir, &spec, &source(), true).unwrap();
         assert!(s.replaced);
-        // Not a case: refused even with force.
+        // Not foamfit's: refused even with force.
         let other = tmp.path().join("other");
         fs::create_dir(&other).unwrap();
         fs::write(other.join("notes.txt"), "keep").unwrap();
         assert!(matches!(
             write_cuboid(&other, &spec, &source(), true),
-            Err(CaseError::NotACase(_))
+            Err(CaseError::Dir(CaseDirError::NotFoamfit(_)))
         ));
         assert!(other.join("notes.txt").exists());
     }

@@ -38,10 +38,10 @@ use std::f64::consts::PI;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::case::{
-    plugin_model, plugin_model_name, CaseError, ParamsSource, FUNCTION_OBJECT, PARAMS_COPY,
-};
+use super::case::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT, PARAMS_COPY};
+use super::case_dir::write_case_dir;
 use super::dict::{Dict, FoamFileWriter, Value};
+use super::plugin::FiberOrientation;
 use crate::hele_shaw::HeleShaw;
 use crate::material::Equivalent;
 use crate::model::ModelSpec;
@@ -316,54 +316,6 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
     }
 }
 
-/// Writes a case into a temporary sibling of `dir` with `fill` and renames it into place.
-/// An existing `dir` is replaced only with `force`, and only if it is empty or an
-/// OpenFOAM case (has `system/controlDict`); a failure leaves it untouched. Returns
-/// whether a case was replaced. (The cuboid writer's policy.)
-fn replace_case_dir(
-    dir: &Path,
-    force: bool,
-    fill: impl FnOnce(&Path) -> Result<(), CaseError>,
-) -> Result<bool, CaseError> {
-    let mut replaced = false;
-    if dir.exists() {
-        if !force {
-            return Err(CaseError::Exists(dir.to_path_buf()));
-        }
-        let is_case = dir.join("system").join("controlDict").is_file();
-        let is_empty = dir.is_dir() && fs::read_dir(dir).map_err(io_err(dir))?.next().is_none();
-        if !(is_case || is_empty) {
-            return Err(CaseError::NotACase(dir.to_path_buf()));
-        }
-        replaced = true;
-    }
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .ok_or_else(|| CaseError::Settings(format!("{}: not a directory name", dir.display())))?;
-    fs::create_dir_all(&parent).map_err(io_err(&parent))?;
-    let tmp = parent.join(format!(".{name}.foamfit-tmp-{}", std::process::id()));
-    if tmp.exists() {
-        fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
-    }
-    if let Err(e) = fill(&tmp) {
-        let _ = fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if replaced {
-        if let Err(e) = fs::remove_dir_all(dir) {
-            let _ = fs::remove_dir_all(&tmp);
-            return Err(io_err(dir)(e));
-        }
-    }
-    fs::rename(&tmp, dir).map_err(io_err(dir))?;
-    Ok(replaced)
-}
-
 /// Writes the disk case into `dir` (see the module documentation).
 pub fn write_disk(
     dir: &Path,
@@ -377,7 +329,7 @@ pub fn write_disk(
     }
     let model = plugin_model(&source.params)?;
     let dt = spec.time_step();
-    let replaced = replace_case_dir(dir, force, |root| write_files(root, spec, source, &model))?;
+    let replaced = write_case_dir(dir, force, |root| write_files(root, spec, source, &model))?;
     Ok(DiskSummary {
         dir: dir.to_path_buf(),
         spec: model,
@@ -525,7 +477,7 @@ fn control_dict(
             ))
         })?
         .to_string();
-    let libs = Value::list([Value::string(lib)]);
+    let libs = Value::list([Value::string(lib.clone())]);
     let rule = match params.fiber.equivalent {
         Equivalent::Zhang => format!(
             "Zhang et al. 2011 (paper eq. 17) of the geometric r = {}",
@@ -536,42 +488,35 @@ fn control_dict(
             params.fiber.aspect_ratio
         ),
     };
-    let mut fo = Dict::new()
-        .entry("type", Value::word("fiberOrientation"))
-        .entry("libs", libs.clone())
-        .blank()
-        .entry("field", Value::word("A"))
-        .entry("U", Value::word("U"))
-        .entry("phi", Value::word("phi"))
-        .blank()
-        .comment(format!(
-            "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
-            source.path.display(),
-            source.sha256()
-        ))
-        .entry("model", Value::word(plugin_model_name(model.kind)))
-        .comment(format!("Effective aspect ratio: {rule}"))
-        .entry("aspectRatio", model.aspect_ratio);
-    if model.kind.uses_ci() {
-        fo.push_entry("CI", model.ci);
-    }
-    if model.kind.uses_kappa() {
-        fo.push_entry("kappa", model.kappa);
-    }
-    if model.kind.uses_b() {
-        fo.push_entry("b", Value::list(model.b));
-    }
-    fo = fo.blank().entry(
-        "projection",
-        Value::word(if spec.projection { "on" } else { "off" }),
-    );
+    let mut object = FiberOrientation::new(vec![lib], "A", *model);
+    object.projection = spec.projection;
     if spec.max_strain_per_substep > 0.0 {
-        fo = fo
-            .comment(
+        object.max_strain_per_substep = Some(spec.max_strain_per_substep);
+    }
+    let mut fo = object
+        .to_dict()
+        .before("field", Dict::new().blank())
+        .before(
+            "model",
+            Dict::new().blank().comment(format!(
+                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
+                source.path.display(),
+                source.sha256()
+            )),
+        )
+        .before(
+            "aspectRatio",
+            Dict::new().comment(format!("Effective aspect ratio: {rule}")),
+        )
+        .before("projection", Dict::new().blank());
+    if object.substeps() {
+        fo = fo.before(
+            "maxStrainPerSubstep",
+            Dict::new().comment(
                 "RK4 sub-steps of the source (--max-strain-per-substep): the steady state then\n\
                  carries the splitting error of the pseudo time step (docs/disk.md)",
-            )
-            .entry("maxStrainPerSubstep", spec.max_strain_per_substep);
+            ),
+        );
     }
     let grad = Dict::new()
         .entry("type", Value::word("grad"))

@@ -66,8 +66,8 @@ pub fn read_record(case: &Path) -> Result<DiskRecord, CrosscheckError> {
         d.get_f64(k)
             .ok_or_else(|| case_err(&path, format!("no numeric '{k}' entry")))
     };
-    let a: Vec<f64> = super::crosscheck::numbers_of(&d, "aInlet")
-        .ok_or_else(|| case_err(&path, "no 'aInlet' entry"))?;
+    let a: Vec<f64> =
+        super::plugin::numbers(&d, "aInlet").ok_or_else(|| case_err(&path, "no 'aInlet' entry"))?;
     let a_inlet = <[f64; 6]>::try_from(a.as_slice()).map_err(|_| {
         case_err(
             &path,

@@ -4,18 +4,26 @@
 //!   compact `N{v}`), cell centres, label lists, time directories, decomposed cases;
 //! * [`dict`]: writing dictionaries that look hand-written and that OpenFOAM reads;
 //! * [`parse`]: the generic nom-based parser under [`field`];
+//! * [`plugin`]: the plugin's dictionaries as typed values, its model names and the
+//!   implicit-viscosity rule, shared by the case writers ([`case`], [`plate`]) and the
+//!   readers ([`crosscheck`], [`run`]);
+//! * [`case_dir`]: the one policy for writing, replacing (`--force`) and cleaning a case
+//!   directory (a manifest of what foamfit wrote; nothing of a user's is removed);
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
 //!   entry.
 
 pub mod case;
+pub mod case_dir;
 pub mod crosscheck;
 pub mod dict;
 pub mod disk;
 pub mod disk_check;
 pub mod error;
 pub mod field;
+pub mod mesh;
 pub mod parse;
 pub mod plate;
+pub mod plugin;
 pub mod run;
 pub mod run_record;
 

@@ -5,11 +5,11 @@ use std::path::Path;
 
 use super::{
     banner, dictionary, write, PlateError, Setup, MAX_ALPHA_CO, MAX_CO, MAX_ORIENTATION_COURANT,
-    MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, SOLVER,
+    MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, P_RELAXATION, SOLVER, U_RELAXATION,
 };
 use crate::model::ModelSpec;
-use crate::openfoam::case::plugin_model_name;
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
+use crate::openfoam::plugin::{FiberOrientation, PhaseThermal, ThermosetEnergy};
 
 /// `system/blockMeshDict`.
 pub(super) fn block_mesh_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
@@ -50,99 +50,59 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
         sets_text.push_str("                );\n            }\n");
     }
     sets_text.push_str("        )");
-    let fiber_fo = |spec: &ModelSpec, field: &str| {
-        let mut d = Dict::new()
-            .entry("type", Value::word("fiberOrientation"))
-            .entry("libs", Value::list([Value::string(lib.clone())]))
-            .entry("field", Value::word(field))
-            .entry("U", Value::word("U"))
-            .entry("phi", Value::word("phi"))
-            .entry("model", Value::word(plugin_model_name(spec.kind)))
-            .entry("aspectRatio", spec.aspect_ratio);
-        if spec.kind.uses_ci() {
-            d.push_entry("CI", spec.ci);
-        }
-        if spec.kind.uses_kappa() {
-            d.push_entry("kappa", spec.kappa);
-        }
-        if spec.kind.uses_b() {
-            d.push_entry("b", Value::list(spec.b));
-        }
-        if spec.kind.uses_d() {
-            d.push_entry("D", Value::list(spec.d));
-        }
-        if spec.kind.uses_cm() {
-            d.push_entry("CM", spec.cm);
-        }
-        if spec.kind.uses_omega() {
-            d.push_entry("Omega", spec.omega);
-        }
-        if spec.kind.uses_rpr() {
-            d.push_entry("alpha", spec.alpha);
-            d.push_entry("beta", spec.beta);
-        }
-        d.entry("projection", Value::word("on"))
-            .comment(
+    let fiber_fo =
+        |spec: &ModelSpec, field: &str| {
+            let mut object = FiberOrientation::new(vec![lib.clone()], field, *spec);
+            object.projection = true;
+            object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
+            object.max_courant = Some(MAX_ORIENTATION_COURANT);
+            object.to_dict().before(
+            "maxStrainPerSubstep",
+            Dict::new().comment(
                 "|L| dt reaches 0.5..3 at the flow's Courant-limited step: one Euler step\n\
                  of the orientation ODE per time step leaves the PSD set there; RK4\n\
                  sub-steps with |L| h <= 0.25 per cell (RK4 local error ~ (|L| h)^5 / 120\n\
                  = 8e-6; 0.05 doubled the cost of a step with four models).",
-            )
-            .entry("maxStrainPerSubstep", MAX_STRAIN_PER_SUBSTEP)
-            .comment(
+            ),
+        )
+        .before(
+            "maxCourant",
+            Dict::new().comment(
                 "The flow's step is Courant-limited at maxCo 10 (creeping flow); the\n\
                  orientation is advanced in cycles of at most Courant number 2 with the\n\
                  flow frozen (without: up to 0.035 off in A at CT1).",
-            )
-            .entry("maxCourant", MAX_ORIENTATION_COURANT)
-    };
+            ),
+        )
+        };
     let mut functions = Dict::new().sub("fiberOrientation1", fiber_fo(spec, "A"));
     for (field, s) in passive_specs {
         // Same flow, orientation not fed back (the flow sees only A).
         functions.push_sub(format!("fiberOrientation_{field}"), fiber_fo(s, field));
     }
     if let Some(th) = &case.thermal {
-        let ks = &th.cure;
+        let energy = ThermosetEnergy {
+            libs: vec![lib.clone()],
+            phase: Some("alpha.melt".into()),
+            implicit_factor,
+            viscous_heating: true,
+            melt: PhaseThermal {
+                rho,
+                cp: th.specific_heat,
+                lambda: th.conductivity,
+            },
+            air: Some(PhaseThermal {
+                rho: th.air.density,
+                cp: th.air.specific_heat,
+                lambda: th.air.conductivity,
+            }),
+            cure: th.cure,
+        };
         functions.push_sub(
             "thermosetEnergy1",
-            Dict::new()
-                .entry("type", Value::word("thermosetEnergy"))
-                .entry("libs", Value::list([Value::string(lib.clone())]))
-                .entry("T", Value::word("T"))
-                .entry("cure", Value::word("cure"))
-                .entry("phase", Value::word("alpha.melt"))
-                .entry("phi", Value::word("phi"))
-                .entry("U", Value::word("U"))
-                .entry("nuMatrix", Value::word("nuMatrix"))
-                .entry("tauFiber", Value::word("tauFiber"))
-                .comment("= the castroMacosko and anisotropicViscosity implicitFactor")
-                .entry("implicitFactor", implicit_factor)
-                .entry("viscousHeating", Value::word("yes"))
-                .sub(
-                    "melt",
-                    Dict::new()
-                        .entry("rho", rho)
-                        .entry("cp", th.specific_heat)
-                        .entry("lambda", th.conductivity),
-                )
-                .sub(
-                    "air",
-                    Dict::new()
-                        .entry("rho", th.air.density)
-                        .entry("cp", th.air.specific_heat)
-                        .entry("lambda", th.air.conductivity),
-                )
-                .sub(
-                    "kamalSourour",
-                    Dict::new()
-                        .entry("A1", ks.a1)
-                        .entry("E1", ks.e1)
-                        .entry("A2", ks.a2)
-                        .entry("E2", ks.e2)
-                        .entry("m", ks.m)
-                        .entry("n", ks.n)
-                        .entry("heatOfReaction", ks.heat_of_reaction),
-                ),
+            energy.to_dict().before(
+                "implicitFactor",
+                Dict::new().comment("= the castroMacosko and anisotropicViscosity implicitFactor"),
+            ),
         );
     }
     let mut sampled = vec![
@@ -376,14 +336,30 @@ pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
                         ),
                 ),
         )
+        .comment(
+            "The last outer iteration is relaxed like the others. Unrelaxed (Final factors 1)\n\
+             it restarted p_rgh from an initial residual of 0.3-0.4 in every step (the\n\
+             relaxed iterations had reached 4e-3), so the next step began off its fixed\n\
+             point: at 11 cells across 39 % of the steps ran into the cap of 50 outer\n\
+             iterations, at 13 and 17 across all of them until MULES failed. Relaxed, the\n\
+             13-across fill converged in 4.0 outer iterations per step (docs/plate.md).\n\
+             At convergence (residualControl) the factors do not change the solution.",
+        )
         .sub(
             "relaxationFactors",
             Dict::new()
                 .sub(
                     "fields",
-                    Dict::new().entry("p_rgh", 0.5).entry("p_rghFinal", 1),
+                    Dict::new()
+                        .entry("p_rgh", P_RELAXATION)
+                        .entry("p_rghFinal", P_RELAXATION),
                 )
-                .sub("equations", Dict::new().entry("U", 0.8).entry("UFinal", 1)),
+                .sub(
+                    "equations",
+                    Dict::new()
+                        .entry("U", U_RELAXATION)
+                        .entry("UFinal", U_RELAXATION),
+                ),
         );
     write(
         dictionary("fvSolution", "system", solution),
