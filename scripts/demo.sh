@@ -9,8 +9,10 @@
 # 2. fit: FT, RSC and ARD-RSC to the bundled SPH data (Meyer et al. 2020, 10 vol-%).
 # 3. OpenFOAM: the cuboid shear case with the fitted ARD-RSC, run with the plugin, and the
 #    Rust/OpenFOAM cross-check (paper Sect. 3.3.1 and Fig. 8).
-# 4. compare: the paper's four parameter sets on a small OpenFOAM slab case against the
-#    SYNTHETIC CT profiles of data/ct (MSE table, Figs. 9-12-like plots).
+# 4. compare: four models on a small OpenFOAM slab case (foamfit prepare slab + run) against
+#    the SYNTHETIC CT profiles of data/ct (MSE table, Figs. 9-12-like plots): FT with Bay's
+#    C_I and ARD-RSC of Phelps & Tucker (data/params/), and the FT and ARD-RSC fitted in
+#    stage 2 (fit/*.toml) applied to the plate's fibers (r = 22.16, 10 vol-%).
 # 5. plate: the injection-moulded plate (standard preset: quarter model, 11 cells across; 50 cm^3/s, non-isothermal, curing,
 #    anisotropic; FT with Bay's C_I coupled to the flow and the other three models of the
 #    paper transported on the same flow), its sanity report, and the four models against
@@ -50,19 +52,26 @@ if "$FF" prepare --help >/dev/null 2>&1; then
     "$FF" crosscheck "$OUT/cuboid" --plot "$OUT/cuboid/crosscheck.png"
 fi
 
-echo "== 4. compare: four models (paper Tables 3/4, Phelps & Tucker) on a slab case against the"
-echo "      SYNTHETIC CT profiles in data/ct"
-A=15.42183412736   # effective aspect ratio of r = 22.16 (eq. 17)
+echo "== 4. compare: four models (FT Bay, ARD-RSC Phelps & Tucker, FT and ARD-RSC fitted in stage 2)"
+echo "      on a slab case against the SYNTHETIC CT profiles in data/ct"
 mkdir -p "$OUT/compare"
 CMP="$(cd "$OUT/compare" && pwd)"
-SLAB_MODEL="model FT; aspectRatio $A; CI 0.0038;" SLAB_OUT="$CMP/ft-bay" \
-    bash tests/data/compare/make-slab.sh > "$CMP/log.ft-bay"
-SLAB_MODEL="model FT; aspectRatio $A; CI 0.0010;" SLAB_OUT="$CMP/ft-micro" \
-    bash tests/data/compare/make-slab.sh > "$CMP/log.ft-micro"
-SLAB_MODEL="model ARD-RSC; aspectRatio $A; kappa 0.0333333333333333; b (1.924e-4 5.839e-3 0.04 1.168e-5 0);" \
-    SLAB_OUT="$CMP/ard-soa" bash tests/data/compare/make-slab.sh > "$CMP/log.ard-soa"
-SLAB_MODEL="model ARD-RSC; aspectRatio $A; kappa 0.5275; b (8.2314e-04 2.6519e-12 0.0099 6.5115e-15 2.3331e-14);" \
-    SLAB_OUT="$CMP/ard-micro" bash tests/data/compare/make-slab.sh > "$CMP/log.ard-micro"
+# The fitted models were fitted on the SPH fibers (r = 4.43); the slab takes the plate's
+# fibers (r = 22.16, 10 vol-%), as the paper applies Table 4 (data/params/*.toml has them).
+PLATE_FIBER=(--aspect-ratio 22.16 --volume-fraction 0.1)
+slab() { # NAME PARAMS [prepare slab options]
+    local name="$1" params="$2"
+    shift 2
+    echo "   $name: foamfit prepare slab --params $params${*:+ $*}"
+    "$FF" prepare slab --params "$params" "$@" --out "$CMP/$name" --force 2> "$CMP/log.prepare-$name" \
+        || { cat "$CMP/log.prepare-$name" >&2; exit 1; }
+    sed -n 's/^  model/      model/p' "$CMP/log.prepare-$name"
+    "$FF" run "$CMP/$name" > "$CMP/log.run-$name" 2>&1 || { cat "$CMP/log.run-$name" >&2; exit 1; }
+}
+slab ft-bay data/params/ft-bay.toml
+slab ft-micro "$OUT/fit/ft.toml" "${PLATE_FIBER[@]}"
+slab ard-soa data/params/ard-rsc-pt.toml
+slab ard-micro "$OUT/fit/ard-rsc.toml" "${PLATE_FIBER[@]}"
 "$FF" compare data/ct/ct1-synthetic.csv data/ct/ct2-synthetic.csv \
     --case "$CMP/ft-bay" --label "FT C_I Bay" --case "$CMP/ft-micro" --label "FT C_I Micro" \
     --case "$CMP/ard-soa" --label "ARD-RSC SoA" --case "$CMP/ard-micro" --label "ARD-RSC Micro" \

@@ -28,11 +28,19 @@ pub enum PrepareCase {
     /// run to the steady orientation with scalarTransportFoam and the plugin.
     #[command(after_long_help = DISK_HELP)]
     Disk(prepare_disk::DiskArgs),
+    /// The compare demo's slab (docs/compare.md): a fixed asymmetric channel flow, run
+    /// with scalarTransportFoam and the plugin from the isotropic state.
+    #[command(after_long_help = SLAB_HELP)]
+    Slab(prepare_slab::SlabArgs),
 }
 
 #[path = "prepare_disk.rs"]
 mod prepare_disk;
 use prepare_disk::DISK_HELP;
+
+#[path = "prepare_slab.rs"]
+mod prepare_slab;
+use prepare_slab::SLAB_HELP;
 
 #[path = "prepare_plate.rs"]
 mod prepare_plate;
@@ -119,6 +127,7 @@ pub fn run(args: PrepareArgs) -> Result<()> {
         PrepareCase::Cuboid(a) => cuboid(a),
         PrepareCase::Plate(a) => prepare_plate::run(a),
         PrepareCase::Disk(a) => prepare_disk::run(a),
+        PrepareCase::Slab(a) => prepare_slab::run(a),
     }
 }
 

@@ -7,6 +7,8 @@
 //! * [`plugin`]: the plugin's dictionaries as typed values, its model names and the
 //!   implicit-viscosity rule, shared by the case writers ([`case`], [`plate`]) and the
 //!   readers ([`crosscheck`], [`run`]);
+//! * [`case`], [`disk`], [`plate`], [`slab`]: the case writers (cuboid, centre-gated disk,
+//!   injection-moulded plate, the compare demo's slab);
 //! * [`case_dir`]: the one policy for writing, replacing (`--force`) and cleaning a case
 //!   directory (a manifest of what foamfit wrote; nothing of a user's is removed);
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
@@ -25,6 +27,7 @@ pub mod plate;
 pub mod plugin;
 pub mod run;
 pub mod run_record;
+pub mod slab;
 
 pub use error::{FoamError, Loc};
 pub use field::{

@@ -1,4 +1,10 @@
 #!/usr/bin/env bash
+# Test fixture generator. The user-facing way to build this case is
+#   foamfit prepare slab --params FILE --out DIR && foamfit run DIR
+# (src/openfoam/slab.rs; tests/slab.rs checks that it writes the same case and that its
+# run matches the golden output below). This script stays as the independent generator
+# of that golden output.
+#
 # Regenerates the golden OpenFOAM output under tests/data/compare/slab/ (serial) and
 # tests/data/compare/slab-decomposed/ (the same run decomposed in 2 along x2).
 #
@@ -14,9 +20,9 @@
 #
 #   tests/data/compare/make-slab.sh        (needs scripts/build-plugin.sh first)
 #
-# Other models (docs/compare.md's slab demo): SLAB_MODEL holds the function object's
-# model lines and SLAB_OUT a directory; the run is then copied there (serial, with
-# polyMesh, A and C at 0.5 and 1) instead of over the golden data, e.g.
+# Other models: SLAB_MODEL holds the function object's model lines and SLAB_OUT a
+# directory; the run is then copied there (serial, with polyMesh, A and C at 0.5 and 1)
+# instead of over the golden data (the demo uses foamfit prepare slab instead), e.g.
 #   SLAB_MODEL='model FT; aspectRatio 15.42183412736; CI 0.0038;' SLAB_OUT=/tmp/ft-bay \
 #       tests/data/compare/make-slab.sh
 set -euo pipefail
