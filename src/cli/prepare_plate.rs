@@ -25,7 +25,8 @@ pub struct PlateArgs {
     #[arg(long)]
     pub preset: Option<ModelPreset>,
     /// Mesh resolution: quick (5 across, CI), standard (11 across, the paper's thickness
-    /// resolution), coarse, medium, paper (the paper's in-plane and thickness resolution).
+    /// resolution), fine (17 across, 6 x 4.5 mm: the mesh of data/plate-reference), coarse,
+    /// medium, paper (the paper's in-plane and thickness resolution).
     #[arg(long, default_value = "standard")]
     pub resolution: Resolution,
     /// Cells across the plate thickness (odd: one centre on the midplane), instead of

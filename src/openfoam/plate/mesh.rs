@@ -582,7 +582,12 @@ mod tests {
     #[test]
     fn blocks_are_right_handed_and_faces_match() {
         let scene = Scene::default();
-        for res in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+        for res in [
+            Resolution::Coarse,
+            Resolution::Fine,
+            Resolution::Medium,
+            Resolution::Paper,
+        ] {
             let m = PlateMesh::build(&scene, &res.spec(), Symmetry::Full);
             // Positive volume: bottom quad counter-clockwise seen from +x3, top above.
             for b in &m.blocks {
@@ -648,7 +653,12 @@ mod tests {
     #[test]
     fn symmetric_parts_are_fractions_of_the_full_mesh() {
         let scene = Scene::default();
-        for res in [Resolution::Coarse, Resolution::Medium, Resolution::Paper] {
+        for res in [
+            Resolution::Coarse,
+            Resolution::Fine,
+            Resolution::Medium,
+            Resolution::Paper,
+        ] {
             let full = PlateMesh::build(&scene, &res.spec(), Symmetry::Full);
             let v_full = straight_volume(&full);
             for sym in [Symmetry::Half, Symmetry::Quarter] {

@@ -228,6 +228,9 @@ pub enum Resolution {
     Quick,
     /// 11 cells across (the paper's thickness resolution), 8 x 6 mm in-plane.
     Standard,
+    /// 17 cells across, 6 x 4.5 mm in-plane: the mesh of data/plate-reference (about 22 min
+    /// of one core).
+    Fine,
     Coarse,
     Medium,
     Paper,
@@ -238,6 +241,7 @@ impl Resolution {
         match self {
             Resolution::Quick => "quick",
             Resolution::Standard => "standard",
+            Resolution::Fine => "fine",
             Resolution::Coarse => "coarse",
             Resolution::Medium => "medium",
             Resolution::Paper => "paper",
@@ -272,10 +276,19 @@ impl Resolution {
             // The coarse mesh; with the default quarter model 2,030 cells.
             Resolution::Quick => Resolution::Coarse.spec(),
             // The paper's 11 cells across the thickness (Sect. 3.3.2, after Wittemann et
-            // al. 2019: at least 10) on the coarse in-plane mesh: the thickness sets the
-            // shell-core structure, the in-plane size matters much less (docs/plate.md).
+            // al. 2019: at least 10) on the coarse in-plane mesh. Against the fine preset it
+            // is up to 0.11 (CT1) and 0.15 (CT2) off in the core (docs/plate.md).
             Resolution::Standard => MeshSpec {
                 n_thickness: 11,
+                ..Resolution::Coarse.spec()
+            },
+            // The reference run's mesh (data/plate-reference): 17 across and 6 x 4.5 mm;
+            // at CT2 the in-plane size matters as much as the thickness (17 across at
+            // 8 x 6 mm is 0.11 off it there).
+            Resolution::Fine => MeshSpec {
+                n_thickness: 17,
+                dx: 6.0,
+                dy: 4.5,
                 ..Resolution::Coarse.spec()
             },
             Resolution::Coarse => MeshSpec {
