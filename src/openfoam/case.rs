@@ -284,6 +284,18 @@ pub struct ParamsSource {
 }
 
 impl ParamsSource {
+    /// The header of the case's copy of the parameters file ([`PARAMS_COPY`]): which
+    /// foamfit command copied it from where, the original's sha256, and which function
+    /// object of the controlDict holds the values OpenFOAM uses. One per case writer.
+    pub(crate) fn copy_header(&self, command: &str, function_object: &str) -> String {
+        format!(
+            "# Copied by foamfit {} {command} from {}\n# sha256 of the original: {}\n# The case's system/controlDict (functions/{function_object}) holds the values OpenFOAM uses",
+            env!("CARGO_PKG_VERSION"),
+            self.path.display(),
+            self.sha256()
+        )
+    }
+
     /// Reads and checks a `params.toml`.
     pub fn load(path: &Path) -> Result<Self, CaseError> {
         let text = fs::read_to_string(path).map_err(|source| CaseError::Io {
@@ -500,12 +512,8 @@ fn write_cuboid_files(
     put("0/A", orientation_field(spec))?;
 
     let copy = root.join(PARAMS_COPY);
-    let mut text = format!(
-        "# Copied by foamfit {} prepare cuboid from {}\n# sha256 of the original: {}\n# The case's system/controlDict (functions/{FUNCTION_OBJECT}) holds the values OpenFOAM uses;\n# foamfit crosscheck reads those and compares them with this file.\n",
-        env!("CARGO_PKG_VERSION"),
-        source.path.display(),
-        source.sha256()
-    );
+    let mut text = source.copy_header("prepare cuboid", FUNCTION_OBJECT);
+    text.push_str(";\n# foamfit crosscheck reads those and compares them with this file.\n");
     text.push_str(&source.text);
     crate::fsutil::write_atomic(&copy, text.as_bytes()).map_err(io_err(&copy))?;
     written.push(copy);

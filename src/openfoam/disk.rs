@@ -386,12 +386,8 @@ fn write_files(
     put("0/A", orientation_field(spec))?;
     put("0/T", dummy_scalar())?;
     let copy = root.join(PARAMS_COPY);
-    let mut text = format!(
-        "# Copied by foamfit {} prepare disk from {}\n# sha256 of the original: {}\n# The case's system/controlDict (functions/{FUNCTION_OBJECT}) holds the values OpenFOAM uses.\n",
-        env!("CARGO_PKG_VERSION"),
-        source.path.display(),
-        source.sha256()
-    );
+    let mut text = source.copy_header("prepare disk", FUNCTION_OBJECT);
+    text.push_str(".\n");
     text.push_str(&source.text);
     crate::fsutil::write_atomic(&copy, text.as_bytes()).map_err(io_err(&copy))?;
     Ok(())

@@ -302,12 +302,8 @@ fn write_files(
     put("0/A", orientation_field(spec))?;
     put("0/T", dummy_scalar())?;
     let copy = root.join(PARAMS_COPY);
-    let mut text = format!(
-        "# Copied by foamfit {} prepare slab from {}\n# sha256 of the original: {}\n# The case's system/controlDict (functions/{SLAB_FUNCTION_OBJECT}) holds the values OpenFOAM uses.\n",
-        env!("CARGO_PKG_VERSION"),
-        source.path.display(),
-        source.sha256()
-    );
+    let mut text = source.copy_header("prepare slab", SLAB_FUNCTION_OBJECT);
+    text.push_str(".\n");
     if fiber.is_empty() {
         text.push_str(&source.text);
     } else {
