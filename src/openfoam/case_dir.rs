@@ -300,7 +300,7 @@ impl RunProducts {
                 }
                 match (top.as_str(), rest) {
                     ("postProcessing", [fo, ..]) => self.function_objects.contains(fo),
-                    ("constant", [poly, ..]) => poly == "polyMesh" && !rest.is_empty(),
+                    ("constant", [poly, ..]) => poly == "polyMesh",
                     ("dynamicCode", _) => true,
                     (name, []) => self.is_log(name) || RUN_FILES.contains(&name),
                     _ => false,
