@@ -342,6 +342,35 @@ impl Budget {
         if optimizer == Optimizer::GaLm {
             return self.lm_settings(d);
         }
+        self.nm_settings(d, optimizer)
+    }
+
+    /// The settings for `kind` with `dim` parameters. ga-lm's small GA relies on the
+    /// nested seed lying in the optimum's basin, as RSC's does for ARD-RSC. MRD, iARD-RPR
+    /// and pARD-RPR start from FT, which is a corner of their box (D = (1, 1, 1),
+    /// C_M = alpha = beta = 0) and there a local minimum of the bounded problem (MRD on
+    /// volfrac10: D3 10 % lower raises MSE6 by 5 %, while D3 = 0.37 with a higher C_I is
+    /// 10 % lower). The small GA missed that basin (MRD stayed at FT, pARD-RPR ended 7 %
+    /// above ga-nm's optimum), so these families get ga-nm's GA, then Levenberg-Marquardt.
+    pub fn settings_for(self, kind: ModelKind, dim: usize, optimizer: Optimizer) -> BudgetSettings {
+        let s = self.settings(dim, optimizer);
+        let seed_in_basin = !matches!(
+            kind,
+            ModelKind::Mrd | ModelKind::IardRpr | ModelKind::PardRpr
+        );
+        if optimizer != Optimizer::GaLm || seed_in_basin {
+            return s;
+        }
+        let nm = self.nm_settings(dim, Optimizer::GaNm);
+        BudgetSettings {
+            population: s.population.max(nm.population),
+            generations: s.generations.max(nm.generations),
+            ..s
+        }
+    }
+
+    /// ga-nm's settings (with `optimizer` recorded).
+    fn nm_settings(self, d: usize, optimizer: Optimizer) -> BudgetSettings {
         let lm = BudgetSettings {
             optimizer,
             lm_starts: 0,
@@ -1570,7 +1599,7 @@ pub fn fit_target_with(
             .map(|f| vec![embed(&f.spec, k)])
             .unwrap_or_default();
         let stage_budget = if k == kind { budget } else { budget.nested() };
-        let settings = stage_budget.settings(obj.dim(), optimizer);
+        let settings = stage_budget.settings_for(k, obj.dim(), optimizer);
         let best = optimize(
             &obj,
             &seeds,
@@ -1749,7 +1778,7 @@ pub fn fit_ensemble(
 pub fn budget_settings(opts: &FitOptions) -> Result<BudgetSettings, FitError> {
     Ok(opts
         .budget
-        .settings(param_defs(opts.kind)?.len(), opts.optimizer))
+        .settings_for(opts.kind, param_defs(opts.kind)?.len(), opts.optimizer))
 }
 
 #[cfg(test)]

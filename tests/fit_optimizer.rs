@@ -79,6 +79,48 @@ fn ga_lm_reaches_ga_nm_mse6_on_the_sph_data() {
     }
 }
 
+/// MSE6 of the fit of `kind` (and its nested FT) to volfrac10's mean.
+fn family_mse6(kind: ModelKind, optimizer: Optimizer) -> Vec<f64> {
+    let ens = read_ensemble(&files(10)).unwrap();
+    let target = Target::from_series(&ens.mean_series()).unwrap();
+    fit_target_with(
+        kind,
+        &sph_setup(),
+        &target,
+        Budget::Default,
+        optimizer,
+        1,
+        &NoProgress,
+    )
+    .unwrap()
+    .iter()
+    .map(|f| f.mse6)
+    .collect()
+}
+
+/// MRD, iARD-RPR and pARD-RPR start from FT, a corner of their box and a local minimum
+/// there; ga-lm must leave it as ga-nm does. On volfrac10 MRD with D3 about 0.3 is 10 %
+/// below FT (ga-lm stayed at FT with the small GA), and ga-lm's MSE6 is within 3 % of
+/// ga-nm's for all three (ga-nm's MRD optimum, 1.580e-3, is partly integrator noise: its
+/// rtol 1e-10 re-solve gives 1.605e-3, ga-lm's 1.616e-3 re-solves to itself).
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "heavy in debug; runs in release (cargo test --release --test fit_optimizer)"
+)]
+fn ga_lm_leaves_the_ft_corner_for_mrd_and_the_rpr_families() {
+    for kind in [ModelKind::Mrd, ModelKind::IardRpr, ModelKind::PardRpr] {
+        let nm = family_mse6(kind, Optimizer::GaNm);
+        let lm = family_mse6(kind, Optimizer::GaLm);
+        eprintln!("{kind}: ga-nm {nm:?} ga-lm {lm:?}");
+        assert!(
+            lm[1] <= nm[1] * 1.03,
+            "{kind}: ga-lm {lm:?} vs ga-nm {nm:?}"
+        );
+        assert!(lm[1] < 0.95 * lm[0], "{kind} stayed near FT: {lm:?}");
+    }
+}
+
 fn foamfit() -> Command {
     Command::new(env!("CARGO_BIN_EXE_foamfit"))
 }
