@@ -594,12 +594,8 @@ pub fn mse6_of(model: &[SymTensor], data: &[SymTensor]) -> (f64, [f64; 6]) {
 /// Whether `c + tol I` is positive semi-definite, by its seven principal minors (all must
 /// be non-negative: Sylvester's criterion for semi-definiteness).
 pub fn psd_by_minors(c: &SymTensor, tol: f64) -> bool {
-    let [a, b, d, e, f, g] = c.0;
-    // [[a, b, d], [b, e, f], [d, f, g]] shifted by tol.
-    let (a, e, g) = (a + tol, e + tol, g + tol);
-    let m2 = [a * e - b * b, a * g - d * d, e * g - f * f];
-    let det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
-    a >= 0.0 && e >= 0.0 && g >= 0.0 && m2.iter().all(|&m| m >= 0.0) && det >= 0.0
+    // `a - (-tol)` is `a + tol` bit for bit.
+    c.eigenvalues_at_least(-tol)
 }
 
 /// The tight integrator used to re-evaluate a fitted MSE6: dopri5, `rtol = 1e-10`,

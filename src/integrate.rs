@@ -207,6 +207,17 @@ struct Monitor<'o> {
 }
 
 impl Monitor<'_> {
+    fn check_trace(&self, t: f64, drift: f64, a: SymTensor) -> Result<(), SolveError> {
+        if drift > self.opts.trace_tol {
+            return Err(SolveError::Unphysical {
+                t,
+                reason: format!("|tr A - 1| = {drift:.3e} > {:.1e}", self.opts.trace_tol),
+                a,
+            });
+        }
+        Ok(())
+    }
+
     /// Checks (and with `project`, repairs) an accepted state.
     fn accept(&mut self, t: f64, y: &mut [f64; 6]) -> Result<(), SolveError> {
         let a = SymTensor(*y);
@@ -221,6 +232,22 @@ impl Monitor<'_> {
             return Ok(());
         }
         let drift = (a.trace() - 1.0).abs();
+        // The eigen-decomposition is only needed where this state could lower the reported
+        // minimum eigenvalue or fail the check. Most states (the fit's 1003 output times
+        // against about 290 steps) have every eigenvalue above the smallest seen so far,
+        // which the principal minors certify at a tenth of the cost; without projection
+        // they then change neither the outcome (the minimum already passed the check) nor
+        // the report (beyond the eigen-decomposition's own rounding, 1e-16), so the
+        // solution is bit for bit that of the full check.
+        let seen = self.report.min_eigenvalue;
+        if !self.opts.project
+            && seen.is_finite()
+            && seen >= -self.opts.eigen_tol
+            && a.eigenvalues_at_least(seen)
+        {
+            self.report.max_trace_drift = self.report.max_trace_drift.max(drift);
+            return self.check_trace(t, drift, a);
+        }
         let e = symmetric_eigen(&a);
         let lmin = e.values[2];
         if self.opts.project && (lmin < 0.0 || drift > 1e-12) {
@@ -239,13 +266,7 @@ impl Monitor<'_> {
         }
         self.report.max_trace_drift = self.report.max_trace_drift.max(drift);
         self.report.min_eigenvalue = self.report.min_eigenvalue.min(lmin);
-        if drift > self.opts.trace_tol {
-            return Err(SolveError::Unphysical {
-                t,
-                reason: format!("|tr A - 1| = {drift:.3e} > {:.1e}", self.opts.trace_tol),
-                a,
-            });
-        }
+        self.check_trace(t, drift, a)?;
         if lmin < -self.opts.eigen_tol {
             return Err(SolveError::Unphysical {
                 t,

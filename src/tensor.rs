@@ -133,6 +133,20 @@ impl SymTensor {
     pub fn min_eigenvalue(&self) -> f64 {
         self.eigenvalues()[2]
     }
+
+    /// Whether every eigenvalue is at least `m`: `A - m I` positive semi-definite, by its
+    /// seven principal minors (all non-negative: Sylvester's criterion for
+    /// semi-definiteness). About 30 flops against the several hundred (and the square
+    /// roots) of a Jacobi eigen-decomposition, so a cheap certificate where only a bound
+    /// is needed.
+    pub fn eigenvalues_at_least(&self, m: f64) -> bool {
+        let [a, b, d, e, f, g] = self.0;
+        // [[a, b, d], [b, e, f], [d, f, g]] shifted by -m.
+        let (a, e, g) = (a - m, e - m, g - m);
+        let m2 = [a * e - b * b, a * g - d * d, e * g - f * f];
+        let det = a * (e * g - f * f) - b * (b * g - f * d) + d * (b * f - e * d);
+        a >= 0.0 && e >= 0.0 && g >= 0.0 && m2.iter().all(|&x| x >= 0.0) && det >= 0.0
+    }
 }
 
 /// A fourth-order tensor with minor and major symmetries, as a 6x6 matrix over index pairs
@@ -358,6 +372,61 @@ mod tests {
             assert!(reconstruct(&e).max_abs_diff(&a) < 1e-14);
             assert!(e.values[0] >= e.values[1] && e.values[1] >= e.values[2]);
         }
+    }
+
+    /// The minors certificate agrees with the Jacobi eigenvalues: random orientation-like
+    /// tensors (`Q diag(l) Q^T` with a random rotation and eigenvalues summing to 1, the
+    /// smallest below 1e-4 as near the fit's rank-one start) against shifts `m` away from
+    /// the smallest eigenvalue by more than its rounding, and the rank-one and isotropic
+    /// states.
+    #[test]
+    fn eigenvalues_at_least_agrees_with_jacobi() {
+        let mut seed = 777u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut above, mut below) = (0, 0);
+        for _ in 0..5000 {
+            // The second eigenvalue at least 1e-4, so that the shifted determinant
+            // (l2 - m)(l3 - m) l1 stays far above its rounding (1e-16) for |m - l3| >= 1e-9.
+            let l = [rnd(), 1e-4 + rnd() * rnd(), 1e-4 * rnd().powi(4)];
+            let sum: f64 = l.iter().sum();
+            let l = l.map(|x| x / sum);
+            let axis = [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5];
+            let q = nalgebra::Rotation3::from_scaled_axis(nalgebra::Vector3::from(axis) * 6.0);
+            let m3 = q.matrix()
+                * Matrix3::from_diagonal(&nalgebra::Vector3::from(l))
+                * q.matrix().transpose();
+            let a = SymTensor::from_matrix_sym(&m3);
+            let lmin = a.min_eigenvalue();
+            for m in [
+                lmin - 1e-9,
+                lmin - 1e-6,
+                lmin + 1e-9,
+                lmin + 1e-6,
+                -1e-6,
+                0.0,
+            ] {
+                if (m - lmin).abs() < 1e-9 * 0.5 {
+                    continue;
+                }
+                let want = lmin >= m;
+                assert_eq!(a.eigenvalues_at_least(m), want, "{a:?} lmin {lmin} m {m}");
+                if want {
+                    above += 1;
+                } else {
+                    below += 1;
+                }
+            }
+        }
+        assert!(above > 1000 && below > 1000, "{above} {below}");
+        assert!(SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]).eigenvalues_at_least(0.0));
+        assert!(!SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]).eigenvalues_at_least(1e-300));
+        assert!(SymTensor::isotropic().eigenvalues_at_least(1.0 / 3.0 - 1e-15));
+        assert!(!SymTensor::isotropic().eigenvalues_at_least(1.0 / 3.0 + 1e-15));
     }
 
     #[test]
