@@ -40,7 +40,7 @@
 
 use crate::closure::ClosureKind;
 use crate::integrate::Scheme;
-use crate::material::{CiCorrelation, Equivalent};
+use crate::material::{CiCorrelation, Equivalent, ViscosityForm};
 use crate::model::{ModelKind, ModelSpec};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -75,6 +75,15 @@ pub struct FiberParams {
     pub equivalent: Equivalent,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub volume_fraction: Option<f64>,
+    /// How eq. 10's directional viscosities follow from eq. 11 (the anisotropic
+    /// viscosity of the OpenFOAM cases): `printed` (default, the paper's),
+    /// `consistent` or `dinh-armstrong` ([`crate::material::ViscosityForm`]).
+    #[serde(default, skip_serializing_if = "is_printed")]
+    pub viscosity_form: ViscosityForm,
+}
+
+fn is_printed(f: &ViscosityForm) -> bool {
+    *f == ViscosityForm::Printed
 }
 
 /// `ci = 0.0038` or `ci = "bay"`.

@@ -295,6 +295,48 @@ fn physics_switches_write_matching_dictionaries() {
     }
 }
 
+/// `[fiber] viscosity_form` (`--viscosity-form`) reaches the fvOption as the plugin's
+/// word, and the solver's implicit viscosity follows the form's largest directional
+/// viscosity (the consistent and Dinh-Armstrong forms are stiffer along the fibers).
+#[test]
+fn viscosity_form_reaches_the_fv_option() {
+    if !have_openfoam() {
+        return;
+    }
+    use foamfit::material::ViscosityForm;
+    use foamfit::openfoam::plugin::implicit_viscosity;
+    let Some(lib) = plugin() else { return };
+    let mut factors = Vec::new();
+    for form in ViscosityForm::ALL {
+        let dir = tempfile::tempdir().unwrap();
+        let mut c = case(Resolution::Coarse, 1.0, Some(lib.clone()));
+        c.params.fiber.viscosity_form = form;
+        let rec = write_plate_case(&c, dir.path(), false).unwrap();
+        let fv = dir.path().join("constant/fvOptions");
+        let coeffs = "fiberViscosity/anisotropicViscosityCoeffs";
+        assert_eq!(
+            foam_entry(&fv, &format!("{coeffs}/viscosityForm")).as_deref(),
+            Some(form.foam_name()),
+            "{form}"
+        );
+        let phi = c.params.fiber.volume_fraction.unwrap();
+        let r = c.params.fiber.aspect_ratio;
+        let expected = implicit_viscosity(form, 1.0, phi, r);
+        assert!(
+            (rec.implicit_factor - expected).abs() <= 1e-12 * expected,
+            "{form}: implicit factor {} vs {expected}",
+            rec.implicit_factor
+        );
+        let fk = foam_number(&fv, &format!("{coeffs}/implicitFactor"));
+        assert!((fk - expected).abs() <= FOAM_DIGITS * expected, "{form}");
+        factors.push(rec.implicit_factor);
+    }
+    assert!(
+        factors[0] < factors[1],
+        "consistent adds 3 eta_M along the fibers: {factors:?}"
+    );
+}
+
 /// `--also-params`: a params.toml's model (here the output format of `foamfit fit`) goes
 /// into its own passive fiberOrientation object with its numbers; the preset files of
 /// data/params give the same object as the preset of the same name; a field name taken

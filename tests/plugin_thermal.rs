@@ -24,6 +24,7 @@
 mod common;
 
 use common::{openfoam_dir, openfoam_ready, plugin_dir};
+use foamfit::material::ViscosityForm;
 use foamfit::openfoam::{read_scalar_field, read_tensor_field, read_vector_field};
 use foamfit::thermoset::{CastroMacosko, KamalSourour};
 use std::fs;
@@ -914,7 +915,7 @@ const SHEAR_RATE: f64 = 100.0; // 1 m/s over 1 cm
 fn heated_couette(
     nu_matrix: f64,
     k: f64,
-    fibers: Option<[f64; 6]>,
+    fibers: Option<([f64; 6], ViscosityForm)>,
     dt: f64,
     steps: usize,
 ) -> Vec<f64> {
@@ -960,7 +961,7 @@ fn heated_couette(
         "dictionary",
         &format!("transportModel Newtonian;\nnu {nu_solver:?};\n"),
     );
-    if let Some(a) = fibers {
+    if let Some((a, form)) = fibers {
         write(
             dir,
             "constant/fvOptions",
@@ -969,7 +970,8 @@ fn heated_couette(
                 "fiberViscosity\n{{\n    type anisotropicViscosity;\n    active yes;\n\
                  anisotropicViscosityCoeffs\n    {{\n        fields (U);\n        A A;\n\
                  volumeFraction 0.1;\n        aspectRatio 22.16;\n        nu {nu_matrix:?};\n\
-                 }}\n}}\n"
+                 viscosityForm {};\n    }}\n}}\n",
+                form.foam_name()
             ),
         );
         write(
@@ -1045,7 +1047,7 @@ fn viscous_heating_matches_tau_d() {
         return;
     }
     use foamfit::closure::{Closure, Ibof5};
-    use foamfit::material::pipes_viscosities;
+    use foamfit::material::directional_viscosities;
     use foamfit::tensor::SymTensor;
 
     let (nu, dt, steps) = (0.1, 1e-3, 10);
@@ -1069,28 +1071,40 @@ fn viscous_heating_matches_tau_d() {
     assert!(worst < 1e-9, "{worst:e}");
 
     // Fibers: the full eq. 9 stress, tau:D = c1 (A4:D):D + 4 c3 (A.D):D + 2 eta23 D:D
-    // (trace-free D), from the implicit part k nu and the registered tauFiber
+    // (trace-free D), from the implicit part k nu and the registered tauFiber; for each
+    // viscosity form, whose directional viscosities foamfit's Rust computes
+    // independently of the plugin
     let a = SymTensor([0.5, 0.25, 0.0, 0.25, 0.0, 0.25]);
     let k = 20.0;
-    let p = pipes_viscosities(nu, 0.1, 22.16);
-    let (c1, c3) = (p.eta11 - 4.0 * p.eta12 + p.eta23, p.eta12 - p.eta23);
-    let tau_d = c1 * Ibof5.a4(&a).ddot(&d).ddot(&d)
-        + 4.0 * c3 * a.dot_sym(&d).ddot(&d)
-        + 2.0 * p.eta23 * d.ddot(&d);
-    let fibers = heated_couette(nu, k, Some(a.0), dt, steps);
-    let expected = T0 + t_end * tau_d / CP_MELT;
-    let worst = fibers
-        .iter()
-        .map(|&t| rel(t - T0, expected - T0))
-        .fold(0.0, f64::max);
-    println!(
-        "viscous heating, fibers (k = {k}): dT = {:.6e} K (expected {:.6e}, {:.3} x the \
-         matrix's), max rel error {worst:.2e}",
-        fibers[0] - T0,
-        expected - T0,
-        tau_d / (2.0 * nu * d.ddot(&d))
-    );
-    assert!(worst < 1e-9, "{worst:e}");
+    let mut tau_d = 0.0;
+    let mut heating = Vec::new();
+    for form in ViscosityForm::ALL {
+        let p = directional_viscosities(form, nu, 0.1, 22.16);
+        let (c1, c3) = (p.eta11 - 4.0 * p.eta12 + p.eta23, p.eta12 - p.eta23);
+        let form_tau_d = c1 * Ibof5.a4(&a).ddot(&d).ddot(&d)
+            + 4.0 * c3 * a.dot_sym(&d).ddot(&d)
+            + 2.0 * p.eta23 * d.ddot(&d);
+        let fibers = heated_couette(nu, k, Some((a.0, form)), dt, steps);
+        let expected = T0 + t_end * form_tau_d / CP_MELT;
+        let worst = fibers
+            .iter()
+            .map(|&t| rel(t - T0, expected - T0))
+            .fold(0.0, f64::max);
+        println!(
+            "viscous heating, fibers ({form} form, k = {k}): dT = {:.6e} K (expected {:.6e}, \
+             {:.3} x the matrix's), max rel error {worst:.2e}",
+            fibers[0] - T0,
+            expected - T0,
+            form_tau_d / (2.0 * nu * d.ddot(&d))
+        );
+        assert!(worst < 1e-9, "{form}: {worst:e}");
+        heating.push(form_tau_d);
+        if form == ViscosityForm::Printed {
+            tau_d = form_tau_d;
+        }
+    }
+    // The forms differ (else the loop would not tell them apart)
+    assert!(rel(heating[0], heating[1]) > 1e-2 && rel(heating[1], heating[2]) > 1e-2);
     // Without implicitFactor, 2 rho nu D:D + tauFiber:D would miss 2 (k - 1) nu D:D of
     // the solver's implicit part: here it would even be negative (a viscous cooling)
     let without_k = tau_d - 2.0 * (k - 1.0) * nu * d.ddot(&d);

@@ -460,6 +460,7 @@ fn build_params(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetu
             aspect_ratio: args.aspect_ratio,
             equivalent: args.equivalent,
             volume_fraction: args.volume_fraction,
+            viscosity_form: Default::default(),
         },
         model: ModelParams::from_spec(&spec),
         closure: ClosureParams {

@@ -50,6 +50,11 @@ pub struct PlateArgs {
     /// Newtonian matrix only (no anisotropicViscosity fvOption).
     #[arg(long)]
     pub newtonian: bool,
+    /// How eq. 11 feeds eq. 10 in the anisotropic viscosity: printed (the paper's),
+    /// consistent (eta11 + 3 eta_M: the Newtonian limit at phi -> 0) or dinh-armstrong
+    /// (Moldflow's form); instead of --params' [fiber] viscosity_form (default printed).
+    #[arg(long)]
+    pub viscosity_form: Option<foamfit::material::ViscosityForm>,
     /// Isothermal run with the material's constant viscosity (no energy equation, no
     /// cure, no Castro-Macosko).
     #[arg(long)]
@@ -109,7 +114,7 @@ pub fn run(args: PlateArgs) -> Result<()> {
     } else {
         Some(material.thermoset(&material_path)?)
     };
-    let (params, source) = match (&args.params, args.preset) {
+    let (mut params, source) = match (&args.params, args.preset) {
         (Some(p), _) => (Params::load(p)?, format!("file {}", p.display())),
         (None, Some(preset)) => (
             preset.params(&material),
@@ -120,6 +125,9 @@ pub fn run(args: PlateArgs) -> Result<()> {
             "preset ft-bay".to_string(),
         ),
     };
+    if let Some(form) = args.viscosity_form {
+        params.fiber.viscosity_form = form;
+    }
     foamfit::limits::speed_cm3_s("--speed", args.speed).map_err(anyhow::Error::msg)?;
     let mut mesh = args.resolution.spec();
     if let Some(n) = args.cells_across {

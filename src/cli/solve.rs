@@ -165,6 +165,7 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
             aspect_ratio,
             equivalent: Equivalent::Zhang,
             volume_fraction: None,
+            viscosity_form: Default::default(),
         });
     fiber.aspect_ratio = aspect_ratio;
     if let Some(e) = args.equivalent {

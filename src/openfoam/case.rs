@@ -46,7 +46,7 @@ use super::dict::{Dict, FoamFileWriter, Value};
 use super::error::FoamError;
 use super::plugin::{AnisotropicViscosity, FiberOrientation, MatrixViscosity};
 use crate::closure::ClosureKind;
-use crate::material::{pipes_viscosities, Equivalent};
+use crate::material::{directional_viscosities, Equivalent};
 use crate::model::ModelSpec;
 use crate::params::Params;
 
@@ -470,7 +470,12 @@ pub use super::plugin::{max_directional_viscosity, STABILITY_MARGIN};
 fn implicit_viscosity(spec: &CuboidSpec, params: &Params) -> f64 {
     match (spec.viscosity, params.fiber.volume_fraction) {
         (Viscosity::Anisotropic, Some(phi)) => spec.nu_implicit.unwrap_or_else(|| {
-            super::plugin::implicit_viscosity(spec.nu_matrix, phi, params.fiber.aspect_ratio)
+            super::plugin::implicit_viscosity(
+                params.fiber.viscosity_form,
+                spec.nu_matrix,
+                phi,
+                params.fiber.aspect_ratio,
+            )
         }),
         _ => spec.nu_matrix,
     }
@@ -817,20 +822,22 @@ fn transport_properties(spec: &CuboidSpec, params: &Params) -> FoamFileWriter {
     let nu = implicit_viscosity(spec, params);
     let comment = match spec.viscosity {
         Viscosity::Anisotropic => {
-            let eta = pipes_viscosities(
+            let eta = directional_viscosities(
+                params.fiber.viscosity_form,
                 spec.nu_matrix,
                 params.fiber.volume_fraction.unwrap_or(0.0),
                 params.fiber.aspect_ratio,
             );
             format!(
                 "Implicit part of the suspension's viscosity. Matrix nu_M = {} m2/s (the paper's\n\
-                 1000 Pa s over 1000 kg/m3); paper eq. 11 with phi = {}, r = {}: eta11 = {:.6},\n\
+                 1000 Pa s over 1000 kg/m3); paper eq. 11 ({} form) with phi = {}, r = {}: eta11 = {:.6},\n\
                  eta12 = {:.6}, eta23 = {:.6} m2/s. The largest directional viscosity of eq. 10\n\
                  (aligned fibers, extension along them) is {:.6} m2/s; nu is {}.\n\
                  constant/fvOptions adds tau(A, D) - 2 nu dev(D) explicitly: with nu at least\n\
                  that large the explicit part only removes viscosity and the update is stable\n\
                  (nu = eta23 blows up within 6 s when A stays aligned).",
                 spec.nu_matrix,
+                params.fiber.viscosity_form,
                 params.fiber.volume_fraction.unwrap_or(f64::NAN),
                 params.fiber.aspect_ratio,
                 eta.eta11,
@@ -886,6 +893,7 @@ fn fv_options(spec: &CuboidSpec, params: &Params) -> Result<FoamFileWriter, Case
             nu: spec.nu_matrix,
             nu_implicit: None,
         },
+        viscosity_form: params.fiber.viscosity_form,
     };
     let mut fiber = option
         .to_dict()
@@ -1069,7 +1077,7 @@ mod tests {
     fn directional_viscosity_bound_is_reached_and_not_exceeded() {
         // Exact A4 of aligned fibers along x1, A = e1 e1: D:A4:D = D11^2,
         // tr(A D D) = D11^2 + D12^2 + D13^2.
-        let eta = pipes_viscosities(1.0, 0.1, 22.16);
+        let eta = crate::material::pipes_viscosities(1.0, 0.1, 22.16);
         let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
         let c3 = eta.eta12 - eta.eta23;
         let mu = |d: [f64; 6]| {

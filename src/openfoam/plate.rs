@@ -338,7 +338,7 @@ impl<'a> Setup<'a> {
             .unwrap_or(case.material.fiber.volume_fraction);
         let r_geom = case.params.fiber.aspect_ratio;
         let nu_impl = if case.anisotropic {
-            super::plugin::implicit_viscosity(nu_m, phi, r_geom)
+            super::plugin::implicit_viscosity(case.params.fiber.viscosity_form, nu_m, phi, r_geom)
         } else {
             nu_m
         };

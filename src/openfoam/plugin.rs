@@ -17,7 +17,7 @@ use super::dict::{Dict, Value};
 use super::error::FoamError;
 use super::field::read_dict;
 use super::parse::{EntryValue, FoamDict, TokenKind};
-use crate::material::{pipes_viscosities, PipesViscosities};
+use crate::material::{directional_viscosities, PipesViscosities, ViscosityForm};
 use crate::model::{ModelKind, ModelSpec};
 use crate::thermoset::{CastroMacosko, KamalSourour};
 
@@ -93,7 +93,7 @@ pub fn max_directional_viscosity(eta: &PipesViscosities) -> f64 {
 }
 
 /// The viscosity the solver treats implicitly with the fiber stress, for matrix viscosity
-/// `nu_matrix`, volume fraction `phi` and geometric aspect ratio `r` (eq. 11):
+/// `nu_matrix`, volume fraction `phi` and geometric aspect ratio `r` (eq. 11 in `form`):
 /// [`STABILITY_MARGIN`] x [`max_directional_viscosity`]. The `anisotropicViscosity`
 /// fvOption adds `tau(A, D) - 2 nuImplicit dev(D)` explicitly (lagged); with `nuImplicit`
 /// at least every mode's effective viscosity `mu` that explicit part only removes
@@ -101,8 +101,8 @@ pub fn max_directional_viscosity(eta: &PipesViscosities) -> f64 {
 /// nuImplicit`, is below 1 at any time step. With `nu = eta23` (the isotropic part) the
 /// explicit remainder is more than twice the implicit part along aligned fibers and the
 /// cuboid blew up within 6 s with `A` frozen at `diag(1,0,0)`.
-pub fn implicit_viscosity(nu_matrix: f64, phi: f64, r: f64) -> f64 {
-    STABILITY_MARGIN * max_directional_viscosity(&pipes_viscosities(nu_matrix, phi, r))
+pub fn implicit_viscosity(form: ViscosityForm, nu_matrix: f64, phi: f64, r: f64) -> f64 {
+    STABILITY_MARGIN * max_directional_viscosity(&directional_viscosities(form, nu_matrix, phi, r))
 }
 
 /// A dictionary the plugin would refuse: the entry and why. Display: `entry: message`
@@ -423,6 +423,8 @@ pub struct AnisotropicViscosity {
     /// `phase`: the VOF phase fraction the stress is weighted with (interFoam).
     pub phase: Option<String>,
     pub matrix: MatrixViscosity,
+    /// `viscosityForm` (default `printed`): how eq. 11 feeds eq. 10.
+    pub viscosity_form: ViscosityForm,
 }
 
 impl AnisotropicViscosity {
@@ -436,7 +438,11 @@ impl AnisotropicViscosity {
             )
             .entry("A", Value::word(self.a.clone()))
             .entry("volumeFraction", self.volume_fraction)
-            .entry("aspectRatio", self.aspect_ratio);
+            .entry("aspectRatio", self.aspect_ratio)
+            .entry(
+                "viscosityForm",
+                Value::word(self.viscosity_form.foam_name()),
+            );
         if let Some(p) = &self.phase {
             c.push_entry("phase", Value::word(p.clone()));
         }
@@ -503,6 +509,17 @@ impl AnisotropicViscosity {
                 .filter(|p| *p != "none")
                 .map(str::to_string),
             matrix,
+            viscosity_form: match c.get_word("viscosityForm") {
+                None => ViscosityForm::Printed,
+                Some(w) => ViscosityForm::ALL
+                    .into_iter()
+                    .find(|f| f.foam_name() == w)
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "viscosityForm '{w}': printed, consistent or dinhArmstrong"
+                        ))
+                    })?,
+            },
         })
     }
 }
@@ -778,15 +795,21 @@ mod tests {
             "no 'D'"
         );
 
-        for matrix in [
-            MatrixViscosity::Constant {
-                nu: 0.787,
-                nu_implicit: Some(3.5),
-            },
-            MatrixViscosity::Field {
-                nu_field: "nuMatrix",
-                implicit_factor: 3.6,
-            },
+        for (matrix, viscosity_form) in [
+            (
+                MatrixViscosity::Constant {
+                    nu: 0.787,
+                    nu_implicit: Some(3.5),
+                },
+                ViscosityForm::Printed,
+            ),
+            (
+                MatrixViscosity::Field {
+                    nu_field: "nuMatrix",
+                    implicit_factor: 3.6,
+                },
+                ViscosityForm::DinhArmstrong,
+            ),
         ] {
             let av = AnisotropicViscosity {
                 fields: vec!["U".into()],
@@ -795,6 +818,7 @@ mod tests {
                 aspect_ratio: 22.16,
                 phase: Some("alpha.melt".into()),
                 matrix,
+                viscosity_form,
             };
             assert_eq!(
                 AnisotropicViscosity::from_dict(&parse(av.to_dict())).unwrap(),
@@ -852,6 +876,24 @@ mod tests {
             .entry("CI", 0.01)))
         .unwrap_err();
         assert!(e.to_string().contains("exactly one"), "{e}");
+        let e = AnisotropicViscosity::from_dict(&parse(
+            Dict::new()
+                .entry("type", Value::word("anisotropicViscosity"))
+                .sub(
+                    "anisotropicViscosityCoeffs",
+                    Dict::new()
+                        .entry("volumeFraction", 0.1)
+                        .entry("aspectRatio", 20.0)
+                        .entry("nu", 1.0)
+                        .entry("viscosityForm", Value::word("pipes")),
+                ),
+        ))
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("viscosityForm 'pipes': printed, consistent or dinhArmstrong"),
+            "{e}"
+        );
         let e = AnisotropicViscosity::from_dict(&parse(
             Dict::new()
                 .entry("type", Value::word("anisotropicViscosity"))
@@ -980,10 +1022,14 @@ mod tests {
         // The paper's suspension (Table 2: phi 0.1, r 22.16), a dilute and a short-fiber
         // one where c3 = eta12 - eta23 > 0 (the aligned-extension value is then not the
         // largest: 4 c3 / 3 is missing from c1/3 + eta23).
-        for (phi, r) in [(0.1, 22.16), (0.01, 3.0), (0.3, 40.0), (1e-4, 1.0)] {
-            let eta = pipes_viscosities(1.0, phi, r);
+        let cases = [(0.1, 22.16), (0.01, 3.0), (0.3, 40.0), (1e-4, 1.0)];
+        for (form, (phi, r)) in ViscosityForm::ALL
+            .into_iter()
+            .flat_map(|f| cases.into_iter().map(move |c| (f, c)))
+        {
+            let eta = directional_viscosities(form, 1.0, phi, r);
             let bound = max_directional_viscosity(&eta);
-            let nu_i = implicit_viscosity(1.0, phi, r);
+            let nu_i = implicit_viscosity(form, 1.0, phi, r);
             let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
             let c3 = eta.eta12 - eta.eta23;
             // Aligned fibers, extension along them: exactly eta23 + (c1 + 4 c3)/3.

@@ -35,6 +35,14 @@ namespace fv
 const Foam::scalar Foam::fv::anisotropicViscosity::phiMax =
     Foam::constant::mathematical::pi/Foam::sqrt(12.0);
 
+const Foam::Enum<Foam::fv::anisotropicViscosity::viscosityForm>
+Foam::fv::anisotropicViscosity::viscosityFormNames
+({
+    { viscosityForm::printed, "printed" },
+    { viscosityForm::consistent, "consistent" },
+    { viscosityForm::dinhArmstrong, "dinhArmstrong" },
+});
+
 
 // * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * * //
 
@@ -49,6 +57,12 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     volumeFraction_ = coeffs_.get<scalar>("volumeFraction");
     aspectRatio_ = coeffs_.get<scalar>("aspectRatio");
+    form_ = viscosityFormNames.lookupOrDefault
+    (
+        "viscosityForm",
+        coeffs_,
+        viscosityForm::printed
+    );
 
     if (!(volumeFraction_ >= 0 && volumeFraction_ < phiMax))
     {
@@ -99,7 +113,8 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
         Info<< indent << "anisotropicViscosity " << name_ << ": field "
             << AName_ << ", phi " << volumeFraction_ << ", r "
-            << aspectRatio_ << ", matrix viscosity from the field "
+            << aspectRatio_ << ", " << viscosityFormNames[form_]
+            << " form, matrix viscosity from the field "
             << nuFieldName_ << ", implicit viscosity " << implicitFactor_
             << "*" << nuFieldName_ << " (kinematic)" << endl;
         return;
@@ -143,6 +158,7 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     Info<< indent << "anisotropicViscosity " << name_ << ": field " << AName_
         << ", phi " << volumeFraction_ << ", r " << aspectRatio_
+        << ", " << viscosityFormNames[form_] << " form"
         << ", nu " << nuM_ << ": eta11 " << eta11_ << ", eta12 " << eta12_
         << ", eta23 " << eta23_ << " (kinematic)" << endl;
 }
@@ -156,12 +172,34 @@ void Foam::fv::anisotropicViscosity::pipesViscosities
     scalar& eta23
 ) const
 {
-    // Eq. 11 (kinematic: all three scale with the matrix viscosity)
+    // Kinematic: all three scale with the matrix viscosity. The same
+    // arithmetic as foamfit's material::directional_viscosities.
+    if (form_ == viscosityForm::dinhArmstrong)
+    {
+        // N = 4 phi r^2/(3 ln(pi/phi)); 0 without fibers
+        const scalar N =
+            volumeFraction_ > 0
+          ? 4*volumeFraction_*aspectRatio_*aspectRatio_
+           /(3*Foam::log(constant::mathematical::pi/volumeFraction_))
+          : 0;
+        eta11 = nuM*(3 + N);
+        eta12 = nuM;
+        eta23 = nuM;
+        return;
+    }
+
+    // Eq. 11
     const scalar f = volumeFraction_/phiMax;
     const scalar sf = Foam::sqrt(f);
     eta11 = nuM*volumeFraction_/2*(sf/(1 - sf))*sqr(aspectRatio_);
     eta12 = nuM/2*(2 - sf)/(1 - sf);
     eta23 = nuM/sqr(1 - f);
+    if (form_ == viscosityForm::consistent)
+    {
+        // The matrix's Trouton viscosity: eq. 10's eta11 is the whole
+        // extensional viscosity, eq. 11's the fibers' increase
+        eta11 += 3*nuM;
+    }
 }
 
 
@@ -448,6 +486,7 @@ Foam::fv::anisotropicViscosity::anisotropicViscosity
     phaseName_("none"),
     volumeFraction_(0),
     aspectRatio_(1),
+    form_(viscosityForm::printed),
     nuM_(0),
     nuImplicit_(0),
     nuImplicitSet_(false),

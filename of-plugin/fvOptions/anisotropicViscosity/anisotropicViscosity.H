@@ -69,10 +69,19 @@ Description
     acts only in one phase: tauFiber is multiplied by the (clipped to [0,1])
     phase fraction field named by 'phase'.
 
-    Note: eqs. 10-11 are implemented as printed in the paper. At phi -> 0
-    they do not reduce to the Newtonian 2 etaM D (eta11 -> 0 instead of the
-    Trouton value 3 etaM; e.g. an isotropic A gives about 1.6 etaM D, and
-    extension along aligned fibers gives no stress).
+    The Newtonian limit (viscosityForm): eq. 10 gives, for aligned fibers in
+    extension eps along them, tau11 - tau22 = eta11 eps, so its eta11 is the
+    suspension's whole extensional (Trouton) viscosity, 3 etaM without
+    fibers; eq. 11's eta11 is the fibers' increase alone. Three forms:
+    - printed (default): eqs. 10-11 as printed, to reproduce the paper. At
+      phi -> 0 they do not reduce to 2 etaM D: an isotropic A gives
+      1.6 etaM D, extension along aligned fibers no stress;
+    - consistent: eta11 + 3 etaM in eq. 10; at phi -> 0 every coefficient
+      but eta23's (and the tr(D) one) vanishes and tau = 2 etaM D;
+    - dinhArmstrong: Dinh & Armstrong (1984), Moldflow's form,
+      tau = 2 etaM D + etaM N A4:D with N = 4 phi r^2/(3 ln(pi/phi)) (aligned
+      fiber spacing; Batchelor's extensional increase), i.e. eq. 10 with
+      eta12 = eta23 = etaM and eta11 = (3 + N) etaM.
 
     If the orientation field is not registered when first needed, it is read
     from the start time's directory (MUST_READ, NO_WRITE) and registered;
@@ -95,6 +104,7 @@ Usage
             A               A;
             volumeFraction  0.1;
             aspectRatio     22.16;
+            viscosityForm   printed;   // or consistent, dinhArmstrong
             nu              0.8333;    // matrix viscosity etaM/rho [m2/s]
             // mu  1000; rho 1200;     // alternatively, dynamic + density
             // nuImplicit 0.8333;      // default: transportProperties nu
@@ -115,6 +125,7 @@ Usage
         A              | Name of the orientation field          | no  | A
         volumeFraction | Fiber volume fraction phi (< phiMax)   | yes |
         aspectRatio    | Geometric fiber aspect ratio r (eq. 11)| yes |
+        viscosityForm  | printed, consistent or dinhArmstrong   | no  | printed
         nu             | Kinematic matrix viscosity [m2/s]      | one of nu, mu+rho, nuField |
         mu             | Dynamic matrix viscosity [Pa s]        | one of nu, mu+rho, nuField |
         rho            | Constant density for mu [kg/m3]        | with mu |
@@ -141,6 +152,7 @@ SourceFiles
 
 #include "fvOption.H"
 #include "volFields.H"
+#include "Enum.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -157,6 +169,22 @@ class anisotropicViscosity
 :
     public option
 {
+public:
+
+    //- How eq. 11 feeds eq. 10 (see Description)
+    enum class viscosityForm
+    {
+        printed,
+        consistent,
+        dinhArmstrong
+    };
+
+    //- Names of the viscosity forms
+    static const Enum<viscosityForm> viscosityFormNames;
+
+
+private:
+
     // Private data
 
         //- Name of the orientation field
@@ -173,6 +201,9 @@ class anisotropicViscosity
 
         //- Geometric fiber aspect ratio
         scalar aspectRatio_;
+
+        //- How eq. 11 feeds eq. 10
+        viscosityForm form_;
 
         //- Kinematic matrix viscosity
         scalar nuM_;
@@ -201,7 +232,8 @@ class anisotropicViscosity
         //- Read the coefficients and compute eta11, eta12, eta23
         void readCoeffs();
 
-        //- Eq. 11 for the kinematic matrix viscosity nuM
+        //- The directional viscosities of eq. 10 (eq. 11 in form_) for the
+        //  kinematic matrix viscosity nuM
         void pipesViscosities
         (
             const scalar nuM,

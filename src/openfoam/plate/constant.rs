@@ -121,6 +121,7 @@ pub(super) fn fv_options(s: &Setup, out: &Path) -> Result<(), PlateError> {
                     implicit_factor,
                 },
             },
+            viscosity_form: case.params.fiber.viscosity_form,
         };
         fvopt.push_sub("fiberViscosity", option.to_dict());
     }

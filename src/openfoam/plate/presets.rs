@@ -64,6 +64,7 @@ impl ModelPreset {
             aspect_ratio: material.fiber.aspect_ratio,
             equivalent: crate::material::Equivalent::Zhang,
             volume_fraction: Some(material.fiber.volume_fraction),
+            viscosity_form: params.fiber.viscosity_form,
         };
         params
     }
