@@ -7,7 +7,8 @@ mod common;
 
 use common::in_ci;
 use foamfit::openfoam::plate::{
-    find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene, Symmetry,
+    find_plugin, write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution,
+    Scene, Symmetry,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -97,6 +98,57 @@ fn coarse_mesh_passes_checkmesh() {
         .and_then(|v| v.trim().parse().ok())
         .expect("checkMesh reports the cell count");
     assert_eq!(cells, rec.n_cells);
+}
+
+/// A graded thickness (`--thickness-grading 3`, 7 across): blockMesh's multi-grading puts
+/// the cell centres where foamfit's mesh model says (the CT sample points and the initial
+/// melt fraction rely on it), and checkMesh accepts the mesh.
+#[test]
+fn graded_thickness_mesh_matches_openfoams_cell_centres() {
+    if !have_openfoam() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let Some(lib) = plugin() else { return };
+    let mut c = case(Resolution::Coarse, 1.0, Some(lib));
+    c.mesh.n_thickness = 7;
+    c.mesh.thickness_grading = 3.0;
+    write_plate_case(&c, dir.path(), false).unwrap();
+    let bm = foam(dir.path(), &["blockMesh"]);
+    assert!(!bm.contains("Warning"), "{bm}");
+    let cm = foam(dir.path(), &["checkMesh"]);
+    assert!(cm.contains("Mesh OK."), "{cm}");
+    foam(dir.path(), &["postProcess", "-func", "writeCellCentres"]);
+    let cz = foamfit::openfoam::read_scalar_field(&dir.path().join("0/Cz")).unwrap();
+    let mesh = PlateMesh::build(&c.scene, &c.mesh, c.symmetry);
+    let model = mesh.cell_heights();
+    assert_eq!(cz.len(), model.len());
+    // The plate's cells (hexahedra with plane faces: centroid = mid-height; the cone's
+    // and the O-grids' centroids are not, and nothing samples them by height)
+    let worst = cz
+        .iter()
+        .zip(&model)
+        .zip(mesh.cell_parts())
+        .filter(|(_, p)| *p == Part::Plate)
+        .map(|((of, z), _)| (of * 1e3 - z).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "plate cell centres off by up to {worst} mm");
+    // The plate's centres across the thickness: wall cell 3 x the midplane cell.
+    let h = c.mesh.thickness_cells(c.scene.plate.thickness);
+    assert!((h[0] / h[3] - 3.0).abs() < 1e-12 && (h[6] / h[3] - 3.0).abs() < 1e-12);
+    let mut plate_z: Vec<f64> = model
+        .iter()
+        .zip(mesh.cell_parts())
+        .filter(|(_, p)| *p == Part::Plate)
+        .map(|(z, _)| -z)
+        .collect();
+    plate_z.sort_by(f64::total_cmp);
+    plate_z.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let centres = c.mesh.thickness_centres(c.scene.plate.thickness);
+    assert_eq!(plate_z.len(), 7);
+    for (a, b) in plate_z.iter().zip(&centres) {
+        assert!((a - b).abs() < 1e-9, "{plate_z:?} vs {centres:?}");
+    }
 }
 
 /// Writes a coarse case to `$PLATE_CASE_DIR` (development helper).

@@ -33,6 +33,11 @@ pub struct PlateArgs {
     /// the resolution preset's.
     #[arg(long)]
     pub cells_across: Option<usize>,
+    /// Thickness of the plate's wall cells over its midplane cell (a geometric
+    /// progression from each wall): > 1 refines the core, where the A11 dip is narrow;
+    /// < 1 the shells. [default: 1, uniform]
+    #[arg(long, allow_hyphen_values = true)]
+    pub thickness_grading: Option<f64>,
     /// In-plane cell size of the plate in mm, `DX` or `DX,DY`, instead of the preset's.
     #[arg(long, value_delimiter = ',', num_args = 1..=2)]
     pub cell_size: Vec<f64>,
@@ -133,6 +138,9 @@ pub fn run(args: PlateArgs) -> Result<()> {
     if let Some(n) = args.cells_across {
         mesh.n_thickness = n;
     }
+    if let Some(g) = args.thickness_grading {
+        mesh.thickness_grading = g;
+    }
     match args.cell_size[..] {
         [] => {}
         [d] => (mesh.dx, mesh.dy) = (d, d),
@@ -140,7 +148,7 @@ pub fn run(args: PlateArgs) -> Result<()> {
         _ => bail!("--cell-size: DX or DX,DY in mm"),
     }
     mesh.validate()
-        .map_err(|m| anyhow::anyhow!("--cells-across/--cell-size: {m}"))?;
+        .map_err(|m| anyhow::anyhow!("--cells-across/--cell-size/--thickness-grading: {m}"))?;
     let plugin = find_plugin();
     if plugin.is_none() {
         eprintln!(

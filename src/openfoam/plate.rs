@@ -204,12 +204,12 @@ pub fn sample_sets(
         1e-3
     };
     let h = scene.plate.thickness;
-    let n = mesh.n_thickness;
-    let dz = h / n as f64;
+    let centres = mesh.thickness_centres(h);
     let through = |ct: [f64; 2]| -> Vec<[f64; 3]> {
         // Cell-centre heights, from the sprue-side surface (x3 = 0) down.
-        (0..n)
-            .map(|k| [ct[0] * mm, (ct[1] + y_in) * mm, -(k as f64 + 0.5) * dz * mm])
+        centres
+            .iter()
+            .map(|d| [ct[0] * mm, (ct[1] + y_in) * mm, -d * mm])
             .collect()
     };
     let end = scene.sampling.ct2[0];
@@ -228,7 +228,7 @@ pub fn sample_sets(
     vec![
         ("CT1".into(), through(scene.sampling.ct1)),
         ("CT2".into(), through(scene.sampling.ct2)),
-        ("surface".into(), along(-0.5 * dz)),
+        ("surface".into(), along(-centres[0])),
         ("midplane".into(), along(-0.5 * h)),
     ]
 }

@@ -54,6 +54,8 @@ pub struct Block {
     pub n: [usize; 3],
     pub part: Part,
     pub z: (f64, f64),
+    /// Cell sizes along x3 (bottom to top) when they are not uniform.
+    pub z_cells: Option<Vec<f64>>,
 }
 
 /// Boundary patch of a face.
@@ -360,11 +362,14 @@ impl PlateMesh {
                     v[i] = pool.get([plo[i][0], plo[i][1], z.0]);
                     v[i + 4] = pool.get([phi[i][0], phi[i][1], z.1]);
                 }
+                let z_cells = (part == Part::Plate && spec.thickness_grading != 1.0)
+                    .then(|| spec.thickness_cells(z.1 - z.0));
                 blocks.push(Block {
                     v,
                     n: [n01, n03, nz],
                     part,
                     z,
+                    z_cells,
                 });
             };
 
@@ -497,10 +502,11 @@ impl PlateMesh {
     pub fn cell_heights(&self) -> Vec<f64> {
         let mut z = Vec::with_capacity(self.n_cells());
         for b in &self.blocks {
-            let dz = (b.z.1 - b.z.0) / b.n[2] as f64;
-            for k in 0..b.n[2] {
-                let zc = b.z.0 + (k as f64 + 0.5) * dz;
-                z.extend(std::iter::repeat_n(zc, b.n[0] * b.n[1]));
+            let uniform = vec![(b.z.1 - b.z.0) / b.n[2] as f64; b.n[2]];
+            let mut z0 = b.z.0;
+            for dz in b.z_cells.as_ref().unwrap_or(&uniform) {
+                z.extend(std::iter::repeat_n(z0 + 0.5 * dz, b.n[0] * b.n[1]));
+                z0 += dz;
             }
         }
         z
@@ -529,12 +535,13 @@ impl PlateMesh {
             let v: Vec<String> = b.v.iter().map(|i| i.to_string()).collect();
             let _ = writeln!(
                 s,
-                "    hex ({}) {} ({} {} {}) simpleGrading (1 1 1)",
+                "    hex ({}) {} ({} {} {}) simpleGrading (1 1 {})",
                 v.join(" "),
                 b.part.name(),
                 b.n[0],
                 b.n[1],
-                b.n[2]
+                b.n[2],
+                b.z_cells.as_deref().map_or("1".to_string(), multi_grading)
             );
         }
         let _ = writeln!(s, ");\n\nedges\n(");
@@ -563,6 +570,23 @@ impl PlateMesh {
         let _ = writeln!(s, ");\n\nmergePatchPairs\n(\n);");
         s
     }
+}
+
+/// blockMesh's multi-grading of symmetric cell sizes `h` (odd count, a geometric
+/// progression from each end to the middle cell): `((L m e) (L_mid 1 1) (L m 1/e))` with
+/// region lengths `L`, cell counts `m` and `e` the last over the first cell of a region.
+fn multi_grading(h: &[f64]) -> String {
+    let m = h.len() / 2;
+    let side: f64 = h[..m].iter().sum();
+    let e = if m > 1 { h[m - 1] / h[0] } else { 1.0 };
+    format!(
+        "(({} {m} {}) ({} 1 1) ({} {m} {}))",
+        fmt(side),
+        fmt(e),
+        fmt(h[m]),
+        fmt(side),
+        fmt(1.0 / e)
+    )
 }
 
 /// Shortest text that reads back to the same double, `-0` as `0`.

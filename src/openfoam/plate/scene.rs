@@ -263,6 +263,7 @@ impl Resolution {
                 dy: 1.75,
                 n_along_sprue_nozzle: 140,
                 dz_chamber: 1.57,
+                thickness_grading: 1.0,
             },
             Resolution::Medium => MeshSpec {
                 n_around: 16,
@@ -272,6 +273,7 @@ impl Resolution {
                 dy: 3.5,
                 n_along_sprue_nozzle: 45,
                 dz_chamber: 4.0,
+                thickness_grading: 1.0,
             },
             // The coarse mesh; with the default quarter model 2,030 cells.
             Resolution::Quick => Resolution::Coarse.spec(),
@@ -299,6 +301,7 @@ impl Resolution {
                 dy: 6.0,
                 n_along_sprue_nozzle: 18,
                 dz_chamber: 8.0,
+                thickness_grading: 1.0,
             },
         }
     }
@@ -320,9 +323,46 @@ pub struct MeshSpec {
     pub n_along_sprue_nozzle: usize,
     /// Cell size along x3 in the nozzle head cone and the chamber, in mm.
     pub dz_chamber: f64,
+    /// Thickness of the plate's wall cells over that of its midplane cell: 1 uniform,
+    /// > 1 finer at the midplane (where the core's narrow A11 dip is: docs/plate.md),
+    /// < 1 finer at the walls; a geometric progression from each wall to the midplane.
+    #[serde(default = "uniform_grading")]
+    pub thickness_grading: f64,
+}
+
+fn uniform_grading() -> f64 {
+    1.0
 }
 
 impl MeshSpec {
+    /// The plate's cell thicknesses across `thickness` (mm), from one wall to the other
+    /// (symmetric): `m = (n - 1)/2` cells from each wall with ratio
+    /// `q = grading^(-1/m)` from one to the next, then the midplane cell.
+    pub fn thickness_cells(&self, thickness: f64) -> Vec<f64> {
+        let n = self.n_thickness;
+        let m = n / 2;
+        if m == 0 || self.thickness_grading == 1.0 {
+            return vec![thickness / n as f64; n];
+        }
+        let q = self.thickness_grading.powf(-1.0 / m as f64);
+        let rel: Vec<f64> = (0..n).map(|k| q.powi(k.min(n - 1 - k) as i32)).collect();
+        let sum: f64 = rel.iter().sum();
+        rel.iter().map(|r| r / sum * thickness).collect()
+    }
+
+    /// The plate's cell-centre depths below the sprue-side surface, mm (ascending).
+    pub fn thickness_centres(&self, thickness: f64) -> Vec<f64> {
+        let mut depth = 0.0;
+        self.thickness_cells(thickness)
+            .into_iter()
+            .map(|h| {
+                let c = depth + 0.5 * h;
+                depth += h;
+                c
+            })
+            .collect()
+    }
+
     /// Checks the counts the block structure needs.
     pub fn validate(&self) -> Result<(), String> {
         if self.n_around < 8 || !self.n_around.is_multiple_of(8) {
@@ -348,6 +388,12 @@ impl MeshSpec {
                 ));
             }
         }
+        if !(self.thickness_grading.is_finite() && (0.1..=10.0).contains(&self.thickness_grading)) {
+            return Err(format!(
+                "the thickness grading (wall cell over midplane cell) must be in 0.1..10, got {}",
+                self.thickness_grading
+            ));
+        }
         if self.n_ring == 0 || self.n_along_sprue_nozzle < 2 {
             return Err("the O-grid ring and the sprue need at least 1 and 2 cells".into());
         }
@@ -358,6 +404,40 @@ impl MeshSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn thickness_grading_is_a_symmetric_geometric_progression() {
+        for (n, g) in [(11, 3.0), (11, 0.5), (5, 2.0), (3, 4.0), (17, 1.0)] {
+            let spec = MeshSpec {
+                n_thickness: n,
+                thickness_grading: g,
+                ..Resolution::Coarse.spec()
+            };
+            let h = spec.thickness_cells(1.98);
+            assert_eq!(h.len(), n);
+            assert!((h.iter().sum::<f64>() - 1.98).abs() < 1e-12);
+            let mid = n / 2;
+            assert!((h[0] / h[mid] - g).abs() < 1e-12, "{n} {g}: {h:?}");
+            for k in 0..n {
+                assert!((h[k] - h[n - 1 - k]).abs() < 1e-15);
+            }
+            // One ratio from each wall to the midplane.
+            let q = h[1] / h[0];
+            for k in 1..=mid {
+                assert!((h[k] / h[k - 1] - q).abs() < 1e-12, "{n} {g}: {h:?}");
+            }
+            let c = spec.thickness_centres(1.98);
+            assert!(
+                (c[mid] - 0.99).abs() < 1e-12,
+                "a centre on the midplane: {c:?}"
+            );
+        }
+        let bad = MeshSpec {
+            thickness_grading: 0.0,
+            ..Resolution::Coarse.spec()
+        };
+        assert!(bad.validate().unwrap_err().contains("0.1..10"));
+    }
 
     #[test]
     fn shipped_scene_parses() {
