@@ -324,8 +324,8 @@ pub struct MeshSpec {
     /// Cell size along x3 in the nozzle head cone and the chamber, in mm.
     pub dz_chamber: f64,
     /// Thickness of the plate's wall cells over that of its midplane cell: 1 uniform,
-    /// > 1 finer at the midplane (where the core's narrow A11 dip is: docs/plate.md),
-    /// < 1 finer at the walls; a geometric progression from each wall to the midplane.
+    /// above 1 finer at the midplane (where the core's narrow A11 dip is: docs/plate.md),
+    /// below 1 finer at the walls; a geometric progression from each wall to the midplane.
     #[serde(default = "uniform_grading")]
     pub thickness_grading: f64,
 }
