@@ -3,6 +3,7 @@
 # previous build (BEFORE, e.g. a copy of target/release/foamfit made before a change)
 # against this worktree's release build, alternating in one run, and the ratio.
 #   scripts/bench-solve.sh BEFORE [runs] [model] [volfrac]   (default: 3, ard-rsc, 10)
+#   AFTER=other/foamfit scripts/bench-solve.sh BEFORE ...     (instead of building)
 # Each run is `foamfit fit --model M ... --no-realizations --threads 1` (one thread, so
 # that the CPU time is the work and not rayon's idle spinning). Both builds must give the
 # same fit: the script compares the written [model] and [fit] mse6 lines and says so.
@@ -10,8 +11,12 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 BEFORE="${1:?usage: scripts/bench-solve.sh BEFORE [runs] [model] [volfrac]}"
 BEFORE="$(realpath "$BEFORE")"
-cargo build --release --quiet
-AFTER=target/release/foamfit
+if [[ -n "${AFTER:-}" ]]; then
+    AFTER="$(realpath "$AFTER")"
+else
+    cargo build --release --quiet
+    AFTER=target/release/foamfit
+fi
 RUNS="${2:-3}"
 MODEL="${3:-ard-rsc}"
 VF="${4:-10}"

@@ -110,7 +110,12 @@ fn product_plus_transpose(m: &nalgebra::Matrix3<f64>, a: &SymTensor) -> SymTenso
             *v = m[(i, 0)] * a.get(0, j) + m[(i, 1)] * a.get(1, j) + m[(i, 2)] * a.get(2, j);
         }
     }
-    SymTensor(PAIRS.map(|(i, j)| ma[i][j] + ma[j][i]))
+    // A loop, not `PAIRS.map` (see `SymTensor::from_matrix_sym`).
+    let mut r = [0.0; 6];
+    for (k, &(i, j)) in PAIRS.iter().enumerate() {
+        r[k] = ma[i][j] + ma[j][i];
+    }
+    SymTensor(r)
 }
 
 /// The Jeffery rate with a given "closure term" `Q` standing for `A4:D`:

@@ -91,9 +91,15 @@ impl SymTensor {
         Matrix3::new(a11, a12, a13, a12, a22, a23, a13, a23, a33)
     }
 
-    /// The symmetric part of a 3x3 matrix.
+    /// The symmetric part of a 3x3 matrix. (A loop, not `PAIRS.map`: on the hot path of
+    /// every rate, and rustc did not always inline the array map's closure.)
+    #[inline]
     pub fn from_matrix_sym(m: &Matrix3<f64>) -> SymTensor {
-        SymTensor(PAIRS.map(|(i, j)| 0.5 * (m[(i, j)] + m[(j, i)])))
+        let mut r = [0.0; 6];
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            r[k] = 0.5 * (m[(i, j)] + m[(j, i)]);
+        }
+        SymTensor(r)
     }
 
     pub fn scale(&self, s: f64) -> SymTensor {
