@@ -82,6 +82,8 @@ for preset in "${PRESETS[@]}"; do
     dx=$(awk -F' = ' '$1 == "dx" { print $2 }' "$rec")
     dy=$(awk -F' = ' '$1 == "dy" { print $2 }' "$rec")
     sym=$(awk -F' = ' '$1 == "symmetry" { gsub(/"/, "", $2); print $2 }' "$rec")
+    # Thickness grading (wall cell over midplane cell; records before it existed: 1)
+    grading=$(awk -F' = ' '$1 == "thickness_grading" { g = $2 } END { print (g == "") ? 1 : g + 0 }' "$rec")
     worst11=-
     worst22=-
     ((HAVE_REF)) && worst11=0 && worst22=0
@@ -118,10 +120,10 @@ for preset in "${PRESETS[@]}"; do
             } END { printf "%.4f,%.4f", m11, m22 }' "$REF/$f-along-midplane.csv" "$case/bench-$f-along-midplane.csv")
         echo "$preset,$SPEED,$cells,$across,$dx,$dy,$sym,$wall,$steps,$outer,$f,along-midplane,,,$along" >> "$RUNS/bench.csv"
     done
-    summary+=("| $preset | $SPEED | $cells ($across across, $dx x $dy mm, $sym) | $wall | $steps | $outer | $worst11 / $worst22 |")
+    summary+=("| $preset | $SPEED | $cells ($across across, grading $grading, $dx x $dy mm, $sym) | $wall | $steps | $outer | $worst11 / $worst22 |")
 done
 
-echo "| preset | cm^3/s | cells (across, in-plane, part) | wall s (--np $NP) | steps | outer its/step | max abs dA11 / dA22, CT1+CT2, 4 models |"
+echo "| preset | cm^3/s | cells (across, thickness grading, in-plane, part) | wall s (--np $NP) | steps | outer its/step | max abs dA11 / dA22, CT1+CT2, 4 models |"
 echo "|---|---|---|---|---|---|---|"
 printf '%s\n' "${summary[@]}"
 echo
