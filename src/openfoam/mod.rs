@@ -4,6 +4,8 @@
 //!   compact `N{v}`), cell centres, label lists, time directories, decomposed cases;
 //! * [`dict`]: writing dictionaries that look hand-written and that OpenFOAM reads;
 //! * [`parse`]: the generic nom-based parser under [`field`];
+//! * [`value`]: the field value types ([`ValueKind`], [`FieldClass`], [`FieldValues`]) that
+//!   [`parse`] and [`field`] share (neither depends on the other's types, no module cycle);
 //! * [`plugin`]: the plugin's dictionaries as typed values, its model names and the
 //!   implicit-viscosity rule, shared by the case writers ([`case`], [`plate`]) and the
 //!   readers ([`crosscheck`], [`run`]);
@@ -29,6 +31,7 @@ pub mod plugin;
 pub mod run;
 pub mod run_record;
 pub mod slab;
+pub mod value;
 
 pub use error::{FoamError, Loc};
 pub use field::{

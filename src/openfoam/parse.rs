@@ -17,7 +17,7 @@ use nom::number::complete::{le_f32, le_f64, le_i32, le_i64};
 use nom::IResult;
 
 use super::error::{FoamError, Loc};
-use super::field::{FieldValues, ValueKind};
+use super::value::{FieldValues, ValueKind};
 
 /// Deepest nesting of dictionaries accepted (guards the recursion against garbage).
 const MAX_DEPTH: usize = 64;
