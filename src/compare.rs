@@ -41,7 +41,6 @@ use crate::openfoam::{self, FoamError};
 use rand::{Rng, SeedableRng};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// Default position of CT1 `(x1, x2)` in mm (paper Fig. 1; sprue centre at the origin).
 pub const CT1_MM: [f64; 2] = [138.0, 0.0];
@@ -719,7 +718,7 @@ pub enum CentreSource {
 /// Reads the cell centres (mesh units) of `case`: the `C` field at `time` if there is one,
 /// else one at any other time (the mesh is assumed static), serial or decomposed; else,
 /// if `run_postprocess`, runs `postProcess -func writeCellCentres -time T` on the serial
-/// case (with `WM_PROJECT_DIR=/usr/share/openfoam` unless set) for `T` = `time` or, for a
+/// case (in OpenFOAM's environment as `foamfit run` sets it) for `T` = `time` or, for a
 /// decomposed case without serial times, the first serial time directory.
 pub fn read_centres(
     case: &Path,
@@ -764,32 +763,11 @@ pub fn read_centres(
     Ok((read(&t)?, CentreSource::PostProcess(t)))
 }
 
-/// Runs `postProcess -case CASE -func writeCellCentres -time T`.
+/// Runs `postProcess -case CASE -func writeCellCentres -time T` with the run module's
+/// OpenFOAM environment ([`openfoam::run::post_process`]).
 pub fn run_write_cell_centres(case: &Path, time: &str) -> Result<(), CompareError> {
-    let mut cmd = Command::new("postProcess");
-    cmd.arg("-case")
-        .arg(case)
-        .args(["-func", "writeCellCentres", "-time", time]);
-    if std::env::var_os("WM_PROJECT_DIR").is_none() {
-        cmd.env("WM_PROJECT_DIR", "/usr/share/openfoam");
-    }
-    let out = cmd.output().map_err(|e| {
-        case_err(
-            case,
-            format!("cannot run postProcess (OpenFOAM not installed?): {e}"),
-        )
-    })?;
-    if !out.status.success() {
-        let text = String::from_utf8_lossy(&out.stdout).to_string()
-            + &String::from_utf8_lossy(&out.stderr);
-        let tail: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-        let tail = tail[tail.len().saturating_sub(3)..].join(" | ");
-        return Err(case_err(
-            case,
-            format!("postProcess -func writeCellCentres failed: {tail}"),
-        ));
-    }
-    Ok(())
+    openfoam::run::post_process(case, "writeCellCentres", time)
+        .map_err(|e| case_err(case, e.to_string()))
 }
 
 /// Reads the orientation field `name` at `time` (serial or decomposed) for `n_cells`

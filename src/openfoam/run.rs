@@ -190,6 +190,38 @@ pub fn openfoam_command(tool: &str) -> Command {
     c
 }
 
+/// Why a captured `postProcess` run ([`post_process`]) failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PostProcessError {
+    #[error("cannot run postProcess (OpenFOAM not installed?): {0}")]
+    Spawn(std::io::Error),
+    #[error("postProcess -func {func} failed: {tail}")]
+    Failed { func: String, tail: String },
+}
+
+/// Runs `postProcess -case CASE -func FUNC -time TIME` with [`openfoam_command`]'s
+/// environment, its output captured (not logged: the readers that need a post-processed
+/// field, e.g. the cell centres of a case someone else ran, call this). A failure carries
+/// the last three non-empty lines of stdout and stderr.
+pub fn post_process(case: &Path, func: &str, time: &str) -> Result<(), PostProcessError> {
+    let out = openfoam_command("postProcess")
+        .arg("-case")
+        .arg(case)
+        .args(["-func", func, "-time", time])
+        .output()
+        .map_err(PostProcessError::Spawn)?;
+    if !out.status.success() {
+        let text = String::from_utf8_lossy(&out.stdout).to_string()
+            + &String::from_utf8_lossy(&out.stderr);
+        let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+        return Err(PostProcessError::Failed {
+            func: func.to_string(),
+            tail: lines[lines.len().saturating_sub(3)..].join(" | "),
+        });
+    }
+    Ok(())
+}
+
 /// Stock solvers foamfit runs from its own build of their unmodified v1912 source:
 /// Debian's `/usr/bin/interFoam` (g++ 12, -O3) is miscompiled by the auto-vectorizer and
 /// diverges in the first step of the plate case (of-plugin/stock-solvers.mk).

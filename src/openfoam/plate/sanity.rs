@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use super::{PlateError, PlateRecord, RECORD_FILE};
 use crate::openfoam::field::{read_case_field, time_dirs};
-use crate::openfoam::run::openfoam_command;
+use crate::openfoam::run::post_process;
 use crate::tensor::SymTensor;
 
 /// Fill fraction of the through-thickness column above which a CT position counts as
@@ -83,24 +83,11 @@ fn ensure_post_field(case: &Path, func: &str, field: &str) -> Result<(), PlateEr
     if case.join("0").join(field).is_file() {
         return Ok(());
     }
-    let out = openfoam_command("postProcess")
-        .arg("-case")
-        .arg(case)
-        .args(["-func", func, "-time", "0"])
-        .output()
-        .map_err(|e| err(case, format!("cannot run postProcess: {e}")))?;
-    if !out.status.success() || !case.join("0").join(field).is_file() {
+    post_process(case, func, "0").map_err(|e| err(case, e.to_string()))?;
+    if !case.join("0").join(field).is_file() {
         return Err(err(
             case,
-            format!(
-                "postProcess -func {func} failed: {}",
-                String::from_utf8_lossy(&out.stdout)
-                    .lines()
-                    .rev()
-                    .take(3)
-                    .collect::<Vec<_>>()
-                    .join(" | ")
-            ),
+            format!("postProcess -func {func} succeeded but wrote no 0/{field}"),
         ));
     }
     Ok(())
