@@ -37,15 +37,12 @@
 //! and `A22` separately; the paper's Fig. 11 also ranks by their sum.
 
 use crate::fsutil::write_atomic;
+use crate::openfoam::plate::{PlateError, Scene as PlateScene};
 use crate::openfoam::{self, FoamError};
 use rand::{Rng, SeedableRng};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Default position of CT1 `(x1, x2)` in mm (paper Fig. 1; sprue centre at the origin).
-pub const CT1_MM: [f64; 2] = [138.0, 0.0];
-/// Default position of CT2 `(x1, x2)` in mm.
-pub const CT2_MM: [f64; 2] = [216.0, 0.0];
 /// The scene metadata a case may carry, relative to the case directory.
 pub const SCENE_FILE: &str = "constant/foamfitScene.toml";
 /// A CT `z` counts as a cell-centre `z` within this fraction of the smallest spacing of
@@ -433,9 +430,10 @@ impl std::str::FromStr for MeshUnit {
 /// A CT position: a name (`CT1`, `CT2`) or explicit coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Position {
-    /// CT1 (default [`CT1_MM`], or the scene's `ct1_mm`).
+    /// CT1: the case's scene's, else the shipped plate scene's `[sampling] ct1`
+    /// ([`default_ct`]).
     Ct1,
-    /// CT2 (default [`CT2_MM`], or the scene's `ct2_mm`).
+    /// CT2: likewise `ct2`.
     Ct2,
     /// `(x1, x2)` in mm.
     At([f64; 2]),
@@ -478,19 +476,31 @@ impl Position {
         }
     }
 
-    /// `(x1, x2)` in mm, the scene's positions overriding the defaults.
-    pub fn resolve(&self, scene: &Scene) -> [f64; 2] {
+    /// `(x1, x2)` in mm, the case's scene's positions overriding the defaults
+    /// ([`default_ct`]).
+    pub fn resolve(&self, scene: &CaseScene) -> [f64; 2] {
         match self {
-            Position::Ct1 => scene.ct1_mm.unwrap_or(CT1_MM),
-            Position::Ct2 => scene.ct2_mm.unwrap_or(CT2_MM),
+            Position::Ct1 => scene.ct1_mm.unwrap_or_else(|| default_ct()[0]),
+            Position::Ct2 => scene.ct2_mm.unwrap_or_else(|| default_ct()[1]),
             Position::At(xy) => *xy,
         }
     }
 }
 
-/// Scene metadata of a case ([`read_scene`]).
+/// CT1 and CT2 `(x1, x2)` in mm of the plate scene shipped with foamfit
+/// (`of-cases/scenes/plate.toml`, `[sampling]`; paper Fig. 1, sprue centre at the origin):
+/// the positions a case without scene metadata is compared at. The scene file is the one
+/// place these numbers are written.
+pub fn default_ct() -> [[f64; 2]; 2] {
+    let s = &PlateScene::default().sampling;
+    [s.ct1, s.ct2]
+}
+
+/// What a compared case says about its scene ([`read_scene`]): the CT positions and the
+/// sprue-side surface, each `None` when the case does not say. A plate case's full scene is
+/// [`crate::openfoam::plate::Scene`].
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Scene {
+pub struct CaseScene {
     /// CT1 `(x1, x2)`, mm.
     pub ct1_mm: Option<[f64; 2]>,
     /// CT2 `(x1, x2)`, mm.
@@ -500,7 +510,7 @@ pub struct Scene {
     pub sprue_surface_x3_mm: Option<f64>,
 }
 
-impl Scene {
+impl CaseScene {
     /// The sprue-side surface: the user's side and `x3` where given, else the scene's. The
     /// scene's surface `x3` is only used with the scene's own side.
     pub fn surface(&self, side: Option<SprueSide>, x3_mm: Option<f64>) -> Surface {
@@ -522,19 +532,19 @@ pub const PLATE_SCENE_FILE: &str = "scene.toml";
 /// * [`SCENE_FILE`] (`constant/foamfitScene.toml`), keys at the top level or in a
 ///   first-level table, all optional: `ct1_mm = [x1, x2]`, `ct2_mm = [x1, x2]`,
 ///   `sprue_side = "min" | "max"`, `sprue_surface_x3_mm = x3`;
-/// * else [`PLATE_SCENE_FILE`] (`scene.toml`, the plate scene of `foamfit prepare
-///   plate`, lengths in mm): `[sampling] ct1`, `ct2`; a `[plate]` table means the plate
-///   convention, sprue-side surface at `x3 = 0` with the plate below it (`sprue_side =
-///   max`, `sprue_surface_x3_mm = 0`).
-pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
+/// * else [`PLATE_SCENE_FILE`] (`scene.toml`, the plate scene `foamfit prepare plate`
+///   copies into its case, lengths in mm), read as the [`PlateScene`] it is (every field,
+///   validated): `[sampling] ct1`, `ct2`, and the plate convention, sprue-side surface at
+///   `x3 = 0` with the plate below it (`sprue_side = max`, `sprue_surface_x3_mm = 0`).
+pub fn read_scene(case: &Path) -> Result<CaseScene, CompareError> {
     let generic = case.join(SCENE_FILE);
     let plate = case.join(PLATE_SCENE_FILE);
-    let (path, is_plate) = if generic.exists() {
-        (generic, false)
+    let path = if generic.exists() {
+        generic
     } else if plate.exists() {
-        (plate, true)
+        return read_plate_scene(&plate);
     } else {
-        return Ok(Scene::default());
+        return Ok(CaseScene::default());
     };
     let text = std::fs::read_to_string(&path).map_err(|err| CompareError::Io {
         path: path.clone(),
@@ -546,12 +556,6 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
     };
     let root: toml::Table = text.parse().map_err(|e| bad(format!("not TOML: {e}")))?;
     let find = |key: &str| -> Option<&toml::Value> {
-        if is_plate {
-            return root
-                .get("sampling")
-                .and_then(|v| v.as_table())
-                .and_then(|t| t.get(key));
-        }
         root.get(key).or_else(|| {
             root.values()
                 .filter_map(|v| v.as_table())
@@ -573,15 +577,6 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
         }
         Ok(Some(out))
     };
-    if is_plate {
-        let has_plate = root.get("plate").is_some_and(|v| v.is_table());
-        return Ok(Scene {
-            ct1_mm: pair("ct1")?,
-            ct2_mm: pair("ct2")?,
-            sprue_side: has_plate.then_some(SprueSide::Max),
-            sprue_surface_x3_mm: has_plate.then_some(0.0),
-        });
-    }
     let sprue_side = match find("sprue_side") {
         None => None,
         Some(v) => Some(
@@ -599,11 +594,37 @@ pub fn read_scene(case: &Path) -> Result<Scene, CompareError> {
                 .ok_or_else(|| bad("sprue_surface_x3_mm: expected a number (mm)".into()))?,
         ),
     };
-    Ok(Scene {
+    Ok(CaseScene {
         ct1_mm: pair("ct1_mm")?,
         ct2_mm: pair("ct2_mm")?,
         sprue_side,
         sprue_surface_x3_mm,
+    })
+}
+
+/// A plate case's `scene.toml`, deserialized as the [`PlateScene`] the plate writer wrote.
+fn read_plate_scene(path: &Path) -> Result<CaseScene, CompareError> {
+    let scene = PlateScene::load(path).map_err(|e| match e {
+        PlateError::Io { source, .. } => CompareError::Io {
+            path: path.to_path_buf(),
+            err: source,
+        },
+        PlateError::Scene { message, .. } => CompareError::Scene {
+            path: path.to_path_buf(),
+            message,
+        },
+        other => CompareError::Scene {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
+    })?;
+    // The plate writer's convention (plate/mesh.rs): the sprue enters at x3 = 0 and the
+    // plate lies below it.
+    Ok(CaseScene {
+        ct1_mm: Some(scene.sampling.ct1),
+        ct2_mm: Some(scene.sampling.ct2),
+        sprue_side: Some(SprueSide::Max),
+        sprue_surface_x3_mm: Some(0.0),
     })
 }
 
@@ -823,7 +844,7 @@ pub struct CaseData {
     /// `A` per cell.
     pub a: Vec<[f64; 6]>,
     pub centres_from: CentreSource,
-    pub scene: Scene,
+    pub scene: CaseScene,
 }
 
 /// Reads the scene metadata, the orientation field `field` (normally `A`; a plate case

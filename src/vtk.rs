@@ -37,7 +37,7 @@
 //! `force`.
 
 use crate::compare::{
-    CaseData, CentreSource, CompareError, MeshUnit, Scene, TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL,
+    CaseData, CaseScene, CentreSource, CompareError, MeshUnit, TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL,
 };
 use crate::tensor::{symmetric_eigen, SymTensor};
 use std::path::{Path, PathBuf};
@@ -1234,7 +1234,7 @@ pub fn read_vtk_case(
             file: v.file,
             vertex_mean_cells: v.vertex_mean_cells,
         },
-        scene: Scene::default(),
+        scene: CaseScene::default(),
     })
 }
 

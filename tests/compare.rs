@@ -4,8 +4,8 @@
 
 use foamfit::compare::{
     along_flow, compare_column, extract_column, interp_linear, mse, parse_ct_csv, read_case,
-    read_ct_csv, resolve_time, sample_column, synthetic_ct, CompareError, CtProfile, Layer,
-    MeshUnit, Position, Sampling, Scene, SprueSide, Surface, TimeSel,
+    read_ct_csv, resolve_time, sample_column, synthetic_ct, CaseScene, CompareError, CtProfile,
+    Layer, MeshUnit, Position, Sampling, SprueSide, Surface, TimeSel,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -201,9 +201,9 @@ fn positions_parse() {
     assert!("100".parse::<Position>().is_err());
     assert!("a,b".parse::<Position>().is_err());
     assert!("inf,0".parse::<Position>().is_err());
-    let scene = Scene {
+    let scene = CaseScene {
         ct1_mm: Some([140.0, 1.0]),
-        ..Scene::default()
+        ..CaseScene::default()
     };
     assert_eq!(Position::Ct1.resolve(&scene), [140.0, 1.0]);
     assert_eq!(Position::Ct2.resolve(&scene), [216.0, 0.0]);
@@ -447,6 +447,16 @@ fn missing_centres_without_postprocess_is_an_error() {
                 assert!((p[k] - q[k]).abs() < 1e-9);
             }
         }
+        // A failing postProcess (here: no case there) is an error with its last lines.
+        let e =
+            foamfit::openfoam::run::post_process(&dir.path().join("none"), "writeCellCentres", "1")
+                .unwrap_err()
+                .to_string();
+        assert!(
+            e.starts_with("postProcess -func writeCellCentres failed: ")
+                && e.contains("cannot open case directory"),
+            "{e}"
+        );
     }
 }
 
@@ -611,18 +621,44 @@ fn cli_profile_and_synthetic_generator() {
 fn scene_metadata_generic_and_plate() {
     use foamfit::compare::read_scene;
     let dir = tempfile::tempdir().unwrap();
-    assert_eq!(read_scene(dir.path()).unwrap(), Scene::default());
-    // the plate scene of `foamfit prepare plate`: [sampling] ct1/ct2, sprue side x3 = 0 (max)
-    std::fs::write(
-        dir.path().join("scene.toml"),
-        "format = 1\n[plate]\nthickness = 1.98\n[sampling]\nct1 = [140.0, 0.0]\nct2 = [210, 5]\n",
-    )
-    .unwrap();
+    assert_eq!(read_scene(dir.path()).unwrap(), CaseScene::default());
+    // the plate scene of `foamfit prepare plate` (a whole openfoam::plate::Scene): [sampling]
+    // ct1/ct2, sprue side x3 = 0 (max)
+    let mut plate = foamfit::openfoam::plate::Scene::default();
+    plate.sampling.ct1 = [140.0, 0.0];
+    plate.sampling.ct2 = [210.0, 5.0];
+    let plate_toml = dir.path().join("scene.toml");
+    std::fs::write(&plate_toml, toml::to_string_pretty(&plate).unwrap()).unwrap();
     let s = read_scene(dir.path()).unwrap();
     assert_eq!(s.ct1_mm, Some([140.0, 0.0]));
     assert_eq!(s.ct2_mm, Some([210.0, 5.0]));
     assert_eq!(s.sprue_side, Some(SprueSide::Max));
     assert_eq!(s.sprue_surface_x3_mm, Some(0.0));
+    // a plate scene is validated as one: a CT outside the plate, or a missing table, is an
+    // error naming the file and the entry
+    plate.sampling.ct2 = [300.0, 0.0];
+    std::fs::write(&plate_toml, toml::to_string_pretty(&plate).unwrap()).unwrap();
+    let e = read_scene(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("scene.toml") && e.contains("sampling.ct2"),
+        "{e}"
+    );
+    std::fs::write(&plate_toml, "format = 1\n[sampling]\nct1 = [140.0, 0.0]\n").unwrap();
+    let e = read_scene(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("scene.toml") && e.contains("missing field"),
+        "{e}"
+    );
+    // without scene metadata CT1/CT2 are the shipped plate scene's
+    assert_eq!(
+        foamfit::compare::default_ct(),
+        [
+            foamfit::openfoam::plate::Scene::default().sampling.ct1,
+            foamfit::openfoam::plate::Scene::default().sampling.ct2
+        ]
+    );
+    plate.sampling.ct2 = [210.0, 5.0];
+    std::fs::write(&plate_toml, toml::to_string_pretty(&plate).unwrap()).unwrap();
     // constant/foamfitScene.toml takes precedence
     std::fs::create_dir(dir.path().join("constant")).unwrap();
     let f = dir.path().join("constant/foamfitScene.toml");

@@ -4,7 +4,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::compare::interp_linear;
 use foamfit::compare::{
-    along_flow, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel, CT2_MM,
+    along_flow, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel,
 };
 use foamfit::fsutil::write_atomic;
 use foamfit::plot::{plot_panels, Color, LineStyle, Panel, Series};
@@ -170,7 +170,7 @@ pub fn run(args: ProfileArgs) -> Result<()> {
             .with_context(|| format!("case {} field {field}", case.display()))?;
         let to = args
             .to
-            .unwrap_or_else(|| data.scene.ct2_mm.unwrap_or(CT2_MM)[0]);
+            .unwrap_or_else(|| Position::Ct2.resolve(&data.scene)[0]);
         if to < args.from {
             bail!("--to {to} is before --from {}", args.from);
         }

@@ -69,38 +69,12 @@ pub struct Sampling {
 }
 
 impl Default for Scene {
+    /// The shipped scene file, [`DEFAULT_SCENE`]: the one place its numbers (the CT
+    /// positions 138 and 216 mm among them) are written. It is compiled in and a unit test
+    /// parses it (`tests::shipped_scene_parses`), so it cannot fail at run time.
     fn default() -> Self {
-        // The shipped file is checked by a unit test; fall back to the same numbers.
-        Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap_or(Scene {
-            format: SCENE_FORMAT,
-            plate: PlateGeom {
-                length: 480.0,
-                width: 120.0,
-                thickness: 1.98,
-                footprint: 12.0,
-            },
-            sprue: SprueGeom {
-                length: 60.0,
-                diameter_nozzle: 9.0,
-                diameter_plate: 15.5,
-            },
-            nozzle: NozzleGeom {
-                length: 30.0,
-                diameter: 9.0,
-                head_length: 20.0,
-            },
-            chamber: ChamberGeom {
-                diameter: 60.0,
-                length: 30.0,
-            },
-            sampling: Sampling {
-                ct1: [138.0, 0.0],
-                ct2: [216.0, 0.0],
-                flow_path_step: 1.0,
-                n_times: 5,
-                fill_margin: 0.25,
-            },
-        })
+        Scene::parse(DEFAULT_SCENE, Path::new("of-cases/scenes/plate.toml"))
+            .expect("the shipped of-cases/scenes/plate.toml is a valid scene (unit-tested)")
     }
 }
 
