@@ -65,6 +65,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 pub mod lm;
+pub mod record;
+
+pub use record::FitRecord;
 
 /// Cost of an invalid parameter set (plus the size of the violation). MSE6 of any
 /// orientation tensors is below 4, so every valid point is cheaper.
@@ -273,7 +276,8 @@ pub fn spec_from_values(kind: ModelKind, aspect_ratio: f64, x: &[f64]) -> ModelS
 }
 
 /// Which global + local optimizer pair a fit uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Optimizer {
     /// The paper's method (Sect. 2.3): a genetic algorithm, then Nelder-Mead.
     GaNm,

@@ -45,6 +45,10 @@ use crate::model::{ModelKind, ModelSpec};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// What `foamfit fit` records about how the parameters were obtained (`[fit]`; the typed
+/// record of the fit module).
+pub use crate::fit::record::FitRecord;
+
 /// The current format version.
 pub const FORMAT: u32 = 1;
 
@@ -180,17 +184,6 @@ pub struct SolverParams {
     pub t_end: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub output_interval: Option<f64>,
-}
-
-/// What `foamfit fit` records about how the parameters were obtained.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FitRecord {
-    /// Unweighted mean squared error over the six independent components and all data times.
-    pub mse6: f64,
-    /// Everything else the fit records (data files and checksums, optimizer settings,
-    /// foamfit version, per-parameter spread and sensitivity).
-    #[serde(flatten)]
-    pub details: toml::Table,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -430,13 +423,8 @@ name = "ibof5"
 
     #[test]
     fn round_trip() {
-        let mut p = Params::parse(EXAMPLE, Path::new("p.toml")).unwrap();
-        let mut details = toml::Table::new();
-        details.insert("seed".into(), toml::Value::Integer(7));
-        p.fit = Some(FitRecord {
-            mse6: 1.5e-4,
-            details,
-        });
+        // (with a [fit] record: crate::fit::record's tests)
+        let p = Params::parse(EXAMPLE, Path::new("p.toml")).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("out.toml");
         p.save(&path, "written by a test").unwrap();

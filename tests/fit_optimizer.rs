@@ -12,7 +12,7 @@ use foamfit::kinematics::VelocityGradient;
 use foamfit::material::Equivalent;
 use foamfit::micro::{read_ensemble, MicroSeries};
 use foamfit::model::ModelKind;
-use foamfit::params::Params;
+use foamfit::params::{FiberParams, Params};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -169,4 +169,23 @@ fn ga_lm_is_deterministic_for_a_seed() {
         assert_eq!(x.per_realization, y.per_realization);
         assert_eq!(x.per_realization.len(), 3);
     }
+    // A library user gets the params.toml `foamfit fit` writes (FitResult::to_params): the
+    // same for the same seed but for the measured wall time, and it reads back as written.
+    let fiber = FiberParams {
+        aspect_ratio: SPH_ASPECT_RATIO,
+        equivalent: Equivalent::Zhang,
+        volume_fraction: None,
+    };
+    let mut pa = a.to_params(&ens, &opts, fiber.clone());
+    let pb = b.to_params(&ens, &opts, fiber);
+    let (ra, rb) = (pa.fit.as_mut().unwrap(), pb.fit.as_ref().unwrap());
+    assert_eq!((ra.mse6, ra.seed, ra.data.len()), (a.best.mse6, 11, 3));
+    assert_eq!(ra.parameters["kappa"].per_realization.len(), 3);
+    assert_eq!(ra.realization_mse6.len(), 3);
+    ra.wall_time_s = rb.wall_time_s;
+    assert_eq!(pa, pb);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rsc.toml");
+    pa.save(&path, "written by a test").unwrap();
+    assert_eq!(Params::load(&path).unwrap(), pa);
 }

@@ -5,23 +5,19 @@ use clap::Args;
 use foamfit::closure::ClosureKind;
 use foamfit::fit::{
     default_integrator, fit_ensemble, param_defs, Budget, FitOptions, FitResult, FitSetup,
-    ModelFit, Optimizer, Probe, Progress,
+    ModelFit, Optimizer, Progress,
 };
 use foamfit::integrate::Scheme;
 use foamfit::kinematics::VelocityGradient;
 use foamfit::material::Equivalent;
 use foamfit::micro::{read_ensemble, Ensemble};
 use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::params::{
-    ClosureParams, FiberParams, FitRecord, FlowParams, InitialParams, ModelParams, Params,
-    SolverParams, FORMAT,
-};
+use foamfit::params::FiberParams;
 use foamfit::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
 use foamfit::tensor::COMPONENT_NAMES;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use toml::Value;
 
 #[derive(Args, Debug)]
 #[command(after_long_help = FIT_HELP)]
@@ -286,204 +282,6 @@ fn describe_spec(spec: &ModelSpec) -> String {
     }
 }
 
-fn floats(v: &[f64]) -> Value {
-    Value::Array(v.iter().map(|&x| Value::Float(x)).collect())
-}
-
-fn record(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> toml::Table {
-    let mut t = toml::Table::new();
-    let s = |x: &str| Value::String(x.to_string());
-    t.insert("foamfit_version".into(), s(env!("CARGO_PKG_VERSION")));
-    t.insert("model".into(), s(res.kind.name()));
-    t.insert(
-        "objective".into(),
-        s("MSE6: mean over the data times and the components A11, A12, A13, A22, A23, A33 of the squared error, unweighted"),
-    );
-    t.insert("mse6_components".into(), floats(&res.best.per_component));
-    t.insert(
-        "mse6_reference_solve".into(),
-        Value::Float(res.reference_mse6),
-    );
-    t.insert("seed".into(), Value::Integer(args.seed as i64));
-    t.insert("budget".into(), s(args.budget.name()));
-    t.insert("evaluations".into(), Value::Integer(res.evaluations as i64));
-    t.insert(
-        "wall_time_s".into(),
-        Value::Float((res.seconds * 1000.0).round() / 1000.0),
-    );
-    t.insert(
-        "aspect_ratio_effective".into(),
-        Value::Float(setup.aspect_ratio),
-    );
-    t.insert(
-        "t0".into(),
-        Value::Float(ens.times.first().copied().unwrap_or(0.0)),
-    );
-    let mut opt = toml::Table::new();
-    opt.insert("global".into(), s("genetic algorithm (tournament 3, SBX eta 15, polynomial mutation eta 20, elitism), rayon-parallel population"));
-    let st = &res.settings;
-    opt.insert("name".into(), s(st.optimizer.name()));
-    let counts: Vec<(&str, i64)> = match st.optimizer {
-        Optimizer::GaNm => {
-            opt.insert(
-                "local".into(),
-                s("Nelder-Mead (argmin 0.10) in the unit-cube coordinates"),
-            );
-            vec![
-                ("nm_starts", st.nm_starts as i64),
-                ("nm_max_iters", st.nm_max_iters as i64),
-                ("nm_restarts", st.nm_restarts as i64),
-                ("realization_nm_iters", st.realization_nm_iters as i64),
-            ]
-        }
-        Optimizer::GaLm => {
-            opt.insert(
-                "local".into(),
-                s("Levenberg-Marquardt on the 6 x N residuals, forward-difference Jacobian (parallel), in scaled physical coordinates"),
-            );
-            vec![
-                ("lm_starts", st.lm_starts as i64),
-                ("lm_max_iters", st.lm_max_iters as i64),
-                ("realization_lm_iters", st.realization_lm_iters as i64),
-            ]
-        }
-    };
-    for (key, v) in [
-        ("population", st.population as i64),
-        ("generations", st.generations as i64),
-    ]
-    .into_iter()
-    .chain(counts)
-    {
-        opt.insert(key.into(), Value::Integer(v));
-    }
-    let integ = &setup.integrator;
-    opt.insert("scheme".into(), s(integ.scheme.name()));
-    match integ.scheme {
-        Scheme::Dopri5 => {
-            opt.insert("rtol".into(), Value::Float(integ.rtol));
-            opt.insert("atol".into(), Value::Float(integ.atol));
-        }
-        _ => {
-            opt.insert("dt".into(), Value::Float(integ.dt));
-            opt.insert("project".into(), Value::Boolean(integ.project));
-        }
-    }
-    let mut space = toml::Table::new();
-    if let Ok(defs) = param_defs(res.kind) {
-        for d in defs {
-            space.insert(d.name.into(), s(&d.scale.describe()));
-        }
-    }
-    space.insert(
-        "constraints".into(),
-        s(
-            "C_I >= 0, 0 < kappa <= 1, ARD-RSC: C positive semi-definite at every data time; \
-           MRD: D1 = 1 >= D2 >= D3 >= 0; iARD: 0 <= C_M <= 1; pARD: 0.5 <= Omega <= 1; \
-           RPR: 0 <= alpha < 1, beta >= 0",
-        ),
-    );
-    opt.insert("search_space".into(), Value::Table(space));
-    t.insert("optimizer".into(), Value::Table(opt));
-    let data = ens
-        .members
-        .iter()
-        .map(|m| {
-            let mut d = toml::Table::new();
-            d.insert("path".into(), s(&m.path.display().to_string()));
-            d.insert("sha256".into(), s(&m.sha256));
-            d.insert("rows".into(), Value::Integer(m.times.len() as i64));
-            d.insert("t_start".into(), Value::Float(m.t_start()));
-            d.insert("t_end".into(), Value::Float(m.t_end()));
-            Value::Table(d)
-        })
-        .collect();
-    t.insert("data".into(), Value::Array(data));
-    let mut params = toml::Table::new();
-    for p in &res.params {
-        let mut e = toml::Table::new();
-        e.insert("value".into(), Value::Float(p.value));
-        if !p.per_realization.is_empty() {
-            e.insert("per_realization".into(), floats(&p.per_realization));
-        }
-        for (key, probe) in [
-            ("mse6_rise_minus10", p.sensitivity.minus),
-            ("mse6_rise_plus10", p.sensitivity.plus),
-        ] {
-            let v = match probe {
-                Probe::Rise(r) => Value::Float(r),
-                other => s(&other.to_string()),
-            };
-            e.insert(key.into(), v);
-        }
-        if let Some(d) = p.sensitivity.determined() {
-            e.insert("determined".into(), Value::Boolean(d));
-        }
-        e.insert("verdict".into(), s(p.sensitivity.verdict()));
-        params.insert(p.name.into(), Value::Table(e));
-    }
-    t.insert("parameters".into(), Value::Table(params));
-    if !res.nested.is_empty() {
-        let mut n = toml::Table::new();
-        for f in &res.nested {
-            let mut e = toml::Table::new();
-            e.insert("mse6".into(), Value::Float(f.mse6));
-            e.insert("values".into(), floats(&foamfit::fit::spec_values(&f.spec)));
-            n.insert(f.spec.kind.name().into(), Value::Table(e));
-        }
-        t.insert("nested".into(), Value::Table(n));
-    }
-    if !res.realizations.is_empty() {
-        t.insert(
-            "realization_mse6".into(),
-            floats(&res.realizations.iter().map(|r| r.mse6).collect::<Vec<_>>()),
-        );
-    }
-    t
-}
-
-fn build_params(args: &FitArgs, res: &FitResult, ens: &Ensemble, setup: &FitSetup) -> Params {
-    let spec = res.best.spec;
-    let a0 = ens
-        .mean
-        .first()
-        .map(|a| a.0)
-        .unwrap_or([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let a0 = foamfit::fit::project_orientation(&foamfit::tensor::SymTensor(a0))
-        .map(|a| a.0)
-        .unwrap_or(a0);
-    let integ = &setup.integrator;
-    let span = ens.times.last().copied().unwrap_or(0.0) - ens.times.first().copied().unwrap_or(0.0);
-    Params {
-        format: FORMAT,
-        fiber: FiberParams {
-            aspect_ratio: args.aspect_ratio,
-            equivalent: args.equivalent,
-            volume_fraction: args.volume_fraction,
-        },
-        model: ModelParams::from_spec(&spec),
-        closure: ClosureParams {
-            name: setup.closure,
-        },
-        flow: Some(FlowParams {
-            velocity_gradient: setup.flow.rows(),
-        }),
-        initial: Some(InitialParams { a0 }),
-        solver: Some(SolverParams {
-            scheme: Some(integ.scheme),
-            dt: (integ.scheme != Scheme::Dopri5).then_some(integ.dt),
-            rtol: (integ.scheme == Scheme::Dopri5).then_some(integ.rtol),
-            atol: (integ.scheme == Scheme::Dopri5).then_some(integ.atol),
-            t_end: Some(span),
-            output_interval: None,
-        }),
-        fit: Some(FitRecord {
-            mse6: res.best.mse6,
-            details: record(args, res, ens, setup),
-        }),
-    }
-}
-
 fn model_color(kind: ModelKind) -> Color {
     match kind {
         ModelKind::FolgarTucker => Color::Green,
@@ -644,7 +442,15 @@ pub fn run(args: FitArgs) -> Result<()> {
     bar.0.finish_and_clear();
     let res = res?;
     print!("{}", table(&res, &ens));
-    let params = build_params(&args, &res, &ens, &setup);
+    let params = res.to_params(
+        &ens,
+        &opts,
+        FiberParams {
+            aspect_ratio: args.aspect_ratio,
+            equivalent: args.equivalent,
+            volume_fraction: args.volume_fraction,
+        },
+    );
     let existed = args.out.exists();
     params
         .save(
