@@ -6,24 +6,29 @@ use serde::{Deserialize, Serialize};
 use super::Material;
 use crate::params::{FiberParams, Params};
 
-/// The four orientation models the paper compares (Sect. 4.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+/// The four orientation models the paper compares (Sect. 4.3). Parsed from its
+/// [`ModelPreset::cli_name`] ([`std::str::FromStr`]; the CLI's argument parser uses that).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ModelPreset {
     /// Folgar-Tucker, C_I from Bay (eq. 14; 0.0038, Table 3).
-    #[value(name = "ft-bay")]
     FtBay,
     /// Folgar-Tucker, C_I fitted to the SPH results (0.0010, Table 3).
-    #[value(name = "ft-fitted")]
     FtFitted,
     /// ARD-RSC with Phelps and Tucker's parameters (b = 1.924e-4 .. 0, kappa = 1/30).
-    #[value(name = "ard-rsc-pt")]
     ArdRscPt,
     /// ARD-RSC fitted to the SPH results (Table 4).
-    #[value(name = "ard-rsc-fitted")]
     ArdRscFitted,
 }
 
 impl ModelPreset {
+    /// Every preset, in the paper's order.
+    pub const ALL: [ModelPreset; 4] = [
+        ModelPreset::FtBay,
+        ModelPreset::FtFitted,
+        ModelPreset::ArdRscPt,
+        ModelPreset::ArdRscFitted,
+    ];
+
     /// The preset's params.toml in `data/params/` (compiled in: the files are the one
     /// source of these numbers).
     pub fn params_text(self) -> &'static str {
@@ -66,6 +71,25 @@ impl ModelPreset {
             volume_fraction: Some(material.fiber.volume_fraction),
         };
         params
+    }
+}
+
+impl std::str::FromStr for ModelPreset {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        ModelPreset::ALL
+            .into_iter()
+            .find(|p| p.cli_name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = ModelPreset::ALL.iter().map(|p| p.cli_name()).collect();
+                format!("'{s}': expected one of {}", names.join(", "))
+            })
+    }
+}
+
+impl std::fmt::Display for ModelPreset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.cli_name())
     }
 }
 
@@ -116,5 +140,20 @@ mod tests {
             let file = Params::parse(p.params_text(), std::path::Path::new("f")).unwrap();
             assert_eq!(p.params(&m), file);
         }
+    }
+
+    /// The command-line names parse back (the CLI parses them with FromStr, the library
+    /// has no clap), and a wrong one is an error that lists them.
+    #[test]
+    fn names_parse() {
+        for p in ModelPreset::ALL {
+            assert_eq!(p.cli_name().parse::<ModelPreset>(), Ok(p));
+            assert_eq!(p.to_string(), p.cli_name());
+        }
+        let e = "ft".parse::<ModelPreset>().unwrap_err();
+        assert_eq!(
+            e,
+            "'ft': expected one of ft-bay, ft-fitted, ard-rsc-pt, ard-rsc-fitted"
+        );
     }
 }

@@ -194,8 +194,9 @@ impl Scene {
     }
 }
 
-/// Mesh resolution presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+/// Mesh resolution presets, parsed from their [`Resolution::name`]
+/// ([`std::str::FromStr`]; the CLI's argument parser uses that).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Resolution {
     /// 5 cells across, 8 x 6 mm in-plane: for trying the pipeline and for CI.
@@ -210,7 +211,36 @@ pub enum Resolution {
     Paper,
 }
 
+impl std::str::FromStr for Resolution {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Resolution::ALL
+            .into_iter()
+            .find(|r| r.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Resolution::ALL.iter().map(|r| r.name()).collect();
+                format!("'{s}': expected one of {}", names.join(", "))
+            })
+    }
+}
+
+impl std::fmt::Display for Resolution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Resolution {
+    /// Every preset.
+    pub const ALL: [Resolution; 6] = [
+        Resolution::Quick,
+        Resolution::Standard,
+        Resolution::Fine,
+        Resolution::Coarse,
+        Resolution::Medium,
+        Resolution::Paper,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Resolution::Quick => "quick",
@@ -338,6 +368,19 @@ mod tests {
         let s = Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap();
         assert_eq!(s.sprue.diameter_plate, 15.5);
         assert_eq!(s, Scene::default());
+    }
+
+    #[test]
+    fn resolution_names_parse() {
+        for r in Resolution::ALL {
+            assert_eq!(r.name().parse::<Resolution>(), Ok(r));
+            assert_eq!(r.to_string(), r.name());
+        }
+        let e = "huge".parse::<Resolution>().unwrap_err();
+        assert!(
+            e.contains("quick, standard, fine, coarse, medium, paper"),
+            "{e}"
+        );
     }
 
     #[test]
