@@ -81,12 +81,49 @@ pub struct FiberParams {
     pub volume_fraction: Option<f64>,
 }
 
-/// `ci = 0.0038` or `ci = "bay"`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+/// `ci = 0.0038` or `ci = "bay"` (a correlation by its [`CiCorrelation::name`]: `"auto"`,
+/// `"bay"`, `"pt"`, any case). An unknown name is an error when the file is read, at its
+/// line.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CiParam {
     Value(f64),
-    Correlation(String),
+    Correlation(CiCorrelation),
+}
+
+impl Serialize for CiParam {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            CiParam::Value(v) => s.serialize_f64(*v),
+            CiParam::Correlation(c) => s.serialize_str(c.name()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for CiParam {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct CiVisitor;
+        impl serde::de::Visitor<'_> for CiVisitor {
+            type Value = CiParam;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or a correlation (auto, bay, pt)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<CiParam, E> {
+                Ok(CiParam::Value(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<CiParam, E> {
+                Ok(CiParam::Value(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<CiParam, E> {
+                Ok(CiParam::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CiParam, E> {
+                parse_ci_correlation(v)
+                    .map(CiParam::Correlation)
+                    .map_err(E::custom)
+            }
+        }
+        d.deserialize_any(CiVisitor)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -367,8 +404,7 @@ impl Params {
 pub fn resolve_ci(c: &CiParam, r: f64, volume_fraction: Option<f64>) -> Result<f64, String> {
     match c {
         CiParam::Value(v) => Ok(*v),
-        CiParam::Correlation(name) => {
-            let corr = parse_ci_correlation(name)?;
+        CiParam::Correlation(corr) => {
             let phi = volume_fraction
                 .ok_or_else(|| format!("ci = '{}' needs the fiber volume fraction", corr.name()))?;
             Ok(corr.evaluate(phi, r))
@@ -392,8 +428,7 @@ pub fn parse_ci_arg(s: &str) -> Result<CiParam, String> {
     if let Ok(v) = s.trim().parse::<f64>() {
         return Ok(CiParam::Value(v));
     }
-    parse_ci_correlation(s.trim())?;
-    Ok(CiParam::Correlation(s.trim().to_ascii_lowercase()))
+    parse_ci_correlation(s.trim()).map(CiParam::Correlation)
 }
 
 #[cfg(test)]
@@ -542,8 +577,42 @@ name = "ibof5"
         assert_eq!(parse_ci_arg("0.01").unwrap(), CiParam::Value(0.01));
         assert_eq!(
             parse_ci_arg("Bay").unwrap(),
-            CiParam::Correlation("bay".into())
+            CiParam::Correlation(CiCorrelation::Bay)
         );
         assert!(parse_ci_arg("lots").is_err());
+    }
+
+    /// The toml of `ci` is what it was with the string variant: a number or a name (read
+    /// in any case, written as the name), an unknown name an error at its line.
+    #[test]
+    fn ci_toml() {
+        let bay = EXAMPLE.replace("ci = \"bay\"", "ci = \"Bay\"");
+        assert_ne!(bay, EXAMPLE);
+        let p = Params::parse(&bay, Path::new("p.toml")).unwrap();
+        assert_eq!(p.model.ci, Some(CiParam::Correlation(CiCorrelation::Bay)));
+        assert!(toml::to_string(&p).unwrap().contains("ci = \"bay\"\n"));
+        for (name, c) in [
+            ("auto", CiCorrelation::Auto),
+            ("pt", CiCorrelation::PhanThien),
+        ] {
+            let t = EXAMPLE.replace("ci = \"bay\"", &format!("ci = \"{name}\""));
+            let p = Params::parse(&t, Path::new("p.toml")).unwrap();
+            assert_eq!(p.model.ci, Some(CiParam::Correlation(c)));
+            assert_eq!(
+                Params::parse(&toml::to_string(&p).unwrap(), Path::new("q")).unwrap(),
+                p
+            );
+        }
+        let int = EXAMPLE.replace("ci = \"bay\"", "ci = 0");
+        let p = Params::parse(&int, Path::new("p.toml")).unwrap();
+        assert_eq!(p.model.ci, Some(CiParam::Value(0.0)));
+        let lots = EXAMPLE.replace("ci = \"bay\"", "ci = \"lots\"");
+        let e = Params::parse(&lots, Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("p.toml: ") && e.contains("line ") && e.contains("'lots' is neither"),
+            "{e}"
+        );
     }
 }
