@@ -175,6 +175,7 @@ fn ga_lm_is_deterministic_for_a_seed() {
         aspect_ratio: SPH_ASPECT_RATIO,
         equivalent: Equivalent::Zhang,
         volume_fraction: None,
+        viscosity_form: Default::default(),
     };
     let mut pa = a.to_params(&ens, &opts, fiber.clone());
     let pb = b.to_params(&ens, &opts, fiber);

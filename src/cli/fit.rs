@@ -449,6 +449,7 @@ pub fn run(args: FitArgs) -> Result<()> {
             aspect_ratio: args.aspect_ratio,
             equivalent: args.equivalent,
             volume_fraction: args.volume_fraction,
+            viscosity_form: Default::default(),
         },
     );
     let existed = args.out.exists();

@@ -33,6 +33,11 @@ pub struct PlateArgs {
     /// the resolution preset's.
     #[arg(long)]
     pub cells_across: Option<usize>,
+    /// Thickness of the plate's wall cells over its midplane cell (a geometric
+    /// progression from each wall): > 1 refines the core, where the A11 dip is narrow;
+    /// < 1 the shells. [default: 1, uniform]
+    #[arg(long, allow_hyphen_values = true)]
+    pub thickness_grading: Option<f64>,
     /// In-plane cell size of the plate in mm, `DX` or `DX,DY`, instead of the preset's.
     #[arg(long, value_delimiter = ',', num_args = 1..=2)]
     pub cell_size: Vec<f64>,
@@ -50,6 +55,11 @@ pub struct PlateArgs {
     /// Newtonian matrix only (no anisotropicViscosity fvOption).
     #[arg(long)]
     pub newtonian: bool,
+    /// How eq. 11 feeds eq. 10 in the anisotropic viscosity: printed (the paper's),
+    /// consistent (eta11 + 3 eta_M: the Newtonian limit at phi -> 0) or dinh-armstrong
+    /// (Moldflow's form); instead of --params' [fiber] viscosity_form (default printed).
+    #[arg(long)]
+    pub viscosity_form: Option<foamfit::material::ViscosityForm>,
     /// Isothermal run with the material's constant viscosity (no energy equation, no
     /// cure, no Castro-Macosko).
     #[arg(long)]
@@ -109,7 +119,7 @@ pub fn run(args: PlateArgs) -> Result<()> {
     } else {
         Some(material.thermoset(&material_path)?)
     };
-    let (params, source) = match (&args.params, args.preset) {
+    let (mut params, source) = match (&args.params, args.preset) {
         (Some(p), _) => (Params::load(p)?, format!("file {}", p.display())),
         (None, Some(preset)) => (
             preset.params(&material),
@@ -120,10 +130,16 @@ pub fn run(args: PlateArgs) -> Result<()> {
             "preset ft-bay".to_string(),
         ),
     };
+    if let Some(form) = args.viscosity_form {
+        params.fiber.viscosity_form = form;
+    }
     foamfit::limits::speed_cm3_s("--speed", args.speed).map_err(anyhow::Error::msg)?;
     let mut mesh = args.resolution.spec();
     if let Some(n) = args.cells_across {
         mesh.n_thickness = n;
+    }
+    if let Some(g) = args.thickness_grading {
+        mesh.thickness_grading = g;
     }
     match args.cell_size[..] {
         [] => {}
@@ -132,7 +148,7 @@ pub fn run(args: PlateArgs) -> Result<()> {
         _ => bail!("--cell-size: DX or DX,DY in mm"),
     }
     mesh.validate()
-        .map_err(|m| anyhow::anyhow!("--cells-across/--cell-size: {m}"))?;
+        .map_err(|m| anyhow::anyhow!("--cells-across/--cell-size/--thickness-grading: {m}"))?;
     let plugin = find_plugin();
     if plugin.is_none() {
         eprintln!(
