@@ -98,6 +98,19 @@ pub enum PlateError {
     Foam(#[from] super::FoamError),
 }
 
+/// The member of `all` whose `name` is `s`; the error lists the names (the `FromStr` of
+/// the command-line presets, [`ModelPreset`] and [`Resolution`]).
+pub(crate) fn by_name<T: Copy>(
+    s: &str,
+    all: &[T],
+    name: impl Fn(T) -> &'static str,
+) -> Result<T, String> {
+    all.iter().copied().find(|&t| name(t) == s).ok_or_else(|| {
+        let names: Vec<&str> = all.iter().map(|&t| name(t)).collect();
+        format!("'{s}': expected one of {}", names.join(", "))
+    })
+}
+
 pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlateError + '_ {
     move |source| PlateError::Io {
         path: path.to_path_buf(),

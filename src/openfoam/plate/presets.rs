@@ -78,13 +78,7 @@ impl ModelPreset {
 impl std::str::FromStr for ModelPreset {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        ModelPreset::ALL
-            .into_iter()
-            .find(|p| p.cli_name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = ModelPreset::ALL.iter().map(|p| p.cli_name()).collect();
-                format!("'{s}': expected one of {}", names.join(", "))
-            })
+        super::by_name(s, &ModelPreset::ALL, ModelPreset::cli_name)
     }
 }
 

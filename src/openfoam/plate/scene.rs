@@ -214,13 +214,7 @@ pub enum Resolution {
 impl std::str::FromStr for Resolution {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Resolution::ALL
-            .into_iter()
-            .find(|r| r.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Resolution::ALL.iter().map(|r| r.name()).collect();
-                format!("'{s}': expected one of {}", names.join(", "))
-            })
+        super::by_name(s, &Resolution::ALL, Resolution::name)
     }
 }
 
