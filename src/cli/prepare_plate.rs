@@ -21,7 +21,10 @@ pub struct PlateArgs {
     /// Orientation model from a params.toml (fiber, model; closure ibof5).
     #[arg(long, conflicts_with = "preset")]
     pub params: Option<PathBuf>,
-    /// One of the four models the paper compares (Sect. 4.3). [default: ft-bay]
+    /// One of the four models the paper compares (Sect. 4.3): ft-bay (Folgar-Tucker, C_I
+    /// from Bay, eq. 14: 0.0038, Table 3), ft-fitted (C_I fitted to the SPH results:
+    /// 0.0010), ard-rsc-pt (Phelps and Tucker's parameters), ard-rsc-fitted (Table 4).
+    /// [default: ft-bay]
     #[arg(long)]
     pub preset: Option<ModelPreset>,
     /// Mesh resolution: quick (5 across, CI), standard (11 across, the paper's thickness
@@ -64,7 +67,8 @@ pub struct PlateArgs {
     /// cure, no Castro-Macosko).
     #[arg(long)]
     pub isothermal: bool,
-    /// Also transport these presets' orientation on the same flow (fields A_<name>,
+    /// Also transport these presets' orientation on the same flow (ft-bay, ft-fitted,
+    /// ard-rsc-pt, ard-rsc-fitted; fields A_<name>,
     /// e.g. A_ftFitted; not fed back into the viscosity), comma separated or repeated:
     /// several models from one run for `foamfit compare --field`.
     #[arg(long = "also-preset", value_delimiter = ',')]
