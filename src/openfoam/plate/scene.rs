@@ -69,38 +69,12 @@ pub struct Sampling {
 }
 
 impl Default for Scene {
+    /// The shipped scene file, [`DEFAULT_SCENE`]: the one place its numbers (the CT
+    /// positions 138 and 216 mm among them) are written. It is compiled in and a unit test
+    /// parses it (`tests::shipped_scene_parses`), so it cannot fail at run time.
     fn default() -> Self {
-        // The shipped file is checked by a unit test; fall back to the same numbers.
-        Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap_or(Scene {
-            format: SCENE_FORMAT,
-            plate: PlateGeom {
-                length: 480.0,
-                width: 120.0,
-                thickness: 1.98,
-                footprint: 12.0,
-            },
-            sprue: SprueGeom {
-                length: 60.0,
-                diameter_nozzle: 9.0,
-                diameter_plate: 15.5,
-            },
-            nozzle: NozzleGeom {
-                length: 30.0,
-                diameter: 9.0,
-                head_length: 20.0,
-            },
-            chamber: ChamberGeom {
-                diameter: 60.0,
-                length: 30.0,
-            },
-            sampling: Sampling {
-                ct1: [138.0, 0.0],
-                ct2: [216.0, 0.0],
-                flow_path_step: 1.0,
-                n_times: 5,
-                fill_margin: 0.25,
-            },
-        })
+        Scene::parse(DEFAULT_SCENE, Path::new("of-cases/scenes/plate.toml"))
+            .expect("the shipped of-cases/scenes/plate.toml is a valid scene (unit-tested)")
     }
 }
 
@@ -220,8 +194,9 @@ impl Scene {
     }
 }
 
-/// Mesh resolution presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+/// Mesh resolution presets, parsed from their [`Resolution::name`]
+/// ([`std::str::FromStr`]; the CLI's argument parser uses that).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Resolution {
     /// 5 cells across, 8 x 6 mm in-plane: for trying the pipeline and for CI.
@@ -236,7 +211,30 @@ pub enum Resolution {
     Paper,
 }
 
+impl std::str::FromStr for Resolution {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        super::by_name(s, &Resolution::ALL, Resolution::name)
+    }
+}
+
+impl std::fmt::Display for Resolution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Resolution {
+    /// Every preset.
+    pub const ALL: [Resolution; 6] = [
+        Resolution::Quick,
+        Resolution::Standard,
+        Resolution::Fine,
+        Resolution::Coarse,
+        Resolution::Medium,
+        Resolution::Paper,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Resolution::Quick => "quick",
@@ -444,6 +442,19 @@ mod tests {
         let s = Scene::parse(DEFAULT_SCENE, Path::new("plate.toml")).unwrap();
         assert_eq!(s.sprue.diameter_plate, 15.5);
         assert_eq!(s, Scene::default());
+    }
+
+    #[test]
+    fn resolution_names_parse() {
+        for r in Resolution::ALL {
+            assert_eq!(r.name().parse::<Resolution>(), Ok(r));
+            assert_eq!(r.to_string(), r.name());
+        }
+        let e = "huge".parse::<Resolution>().unwrap_err();
+        assert!(
+            e.contains("quick, standard, fine, coarse, medium, paper"),
+            "{e}"
+        );
     }
 
     #[test]
