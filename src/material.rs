@@ -179,6 +179,13 @@ impl ViscosityForm {
             ViscosityForm::DinhArmstrong => "dinhArmstrong",
         }
     }
+    /// The form the plugin's `viscosityForm` word names (exactly, as OpenFOAM's Enum
+    /// reads it).
+    pub fn from_foam_name(word: &str) -> Option<ViscosityForm> {
+        ViscosityForm::ALL
+            .into_iter()
+            .find(|f| f.foam_name() == word)
+    }
     pub const ALL: [ViscosityForm; 3] = [
         ViscosityForm::Printed,
         ViscosityForm::Consistent,

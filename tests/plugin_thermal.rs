@@ -1076,7 +1076,6 @@ fn viscous_heating_matches_tau_d() {
     // independently of the plugin
     let a = SymTensor([0.5, 0.25, 0.0, 0.25, 0.0, 0.25]);
     let k = 20.0;
-    let mut tau_d = 0.0;
     let mut heating = Vec::new();
     for form in ViscosityForm::ALL {
         let p = directional_viscosities(form, nu, 0.1, 22.16);
@@ -1099,10 +1098,9 @@ fn viscous_heating_matches_tau_d() {
         );
         assert!(worst < 1e-9, "{form}: {worst:e}");
         heating.push(form_tau_d);
-        if form == ViscosityForm::Printed {
-            tau_d = form_tau_d;
-        }
     }
+    // ViscosityForm::ALL starts with the printed form, the one the check below is about
+    let tau_d = heating[0];
     // The forms differ (else the loop would not tell them apart)
     assert!(rel(heating[0], heating[1]) > 1e-2 && rel(heating[1], heating[2]) > 1e-2);
     // Without implicitFactor, 2 rho nu D:D + tauFiber:D would miss 2 (k - 1) nu D:D of

@@ -511,14 +511,11 @@ impl AnisotropicViscosity {
             matrix,
             viscosity_form: match c.get_word("viscosityForm") {
                 None => ViscosityForm::Printed,
-                Some(w) => ViscosityForm::ALL
-                    .into_iter()
-                    .find(|f| f.foam_name() == w)
-                    .ok_or_else(|| {
-                        bad(format!(
-                            "viscosityForm '{w}': printed, consistent or dinhArmstrong"
-                        ))
-                    })?,
+                Some(w) => ViscosityForm::from_foam_name(w).ok_or_else(|| {
+                    bad(format!(
+                        "viscosityForm '{w}': printed, consistent or dinhArmstrong"
+                    ))
+                })?,
             },
         })
     }

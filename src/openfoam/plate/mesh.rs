@@ -502,9 +502,10 @@ impl PlateMesh {
     pub fn cell_heights(&self) -> Vec<f64> {
         let mut z = Vec::with_capacity(self.n_cells());
         for b in &self.blocks {
-            let uniform = vec![(b.z.1 - b.z.0) / b.n[2] as f64; b.n[2]];
+            let uniform = (b.z.1 - b.z.0) / b.n[2] as f64;
             let mut z0 = b.z.0;
-            for dz in b.z_cells.as_ref().unwrap_or(&uniform) {
+            for k in 0..b.n[2] {
+                let dz = b.z_cells.as_ref().map_or(uniform, |h| h[k]);
                 z.extend(std::iter::repeat_n(z0 + 0.5 * dz, b.n[0] * b.n[1]));
                 z0 += dz;
             }
