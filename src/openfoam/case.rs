@@ -42,9 +42,14 @@ use std::path::{Path, PathBuf};
 use sha2::{Digest, Sha256};
 
 use super::case_dir::{write_case_dir, CaseDirError};
+pub(crate) use super::case_files::io_err;
+use super::case_files::{
+    self, annotated_fiber_orientation, aspect_ratio_rule, fiber_orientation_object, linear_solver,
+    one_block_mesh, plugin_library, Banner, CaseFiles, FiberOrientationNotes, RunControl,
+};
 use super::dict::{Dict, FoamFileWriter, Value};
 use super::error::FoamError;
-use super::plugin::{AnisotropicViscosity, FiberOrientation, MatrixViscosity};
+use super::plugin::{AnisotropicViscosity, MatrixViscosity};
 use crate::closure::ClosureKind;
 use crate::material::{directional_viscosities, Equivalent};
 use crate::model::ModelSpec;
@@ -360,13 +365,6 @@ pub enum CaseError {
     Foam(#[from] FoamError),
 }
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
-    move |source| CaseError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// The plugin library: `$FOAMFIT_PLUGIN_DIR/lib/libfoamfitFiber.so` (or directly in
 /// `$FOAMFIT_PLUGIN_DIR`), else `<repository>/build/of-plugin/lib/libfoamfitFiber.so`
 /// (the repository this foamfit was built from). Absolute; an error if it is missing.
@@ -405,19 +403,11 @@ pub(crate) fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     Ok(spec)
 }
 
-fn header_banner(what: &str) -> String {
-    format!(
-        "foamfit {}: simple-shear cuboid (paper Sect. 3.3.1)\n{what}\nWritten by `foamfit prepare cuboid`; regenerate rather than edit.",
-        env!("CARGO_PKG_VERSION")
-    )
-}
-
-fn file(class: &str, location: &str, object: &str, what: &str, body: Dict) -> FoamFileWriter {
-    FoamFileWriter::new(class, object)
-        .location(location)
-        .banner(header_banner(what))
-        .body(body)
-}
+/// The banner of the cuboid's files.
+const BANNER: Banner = Banner {
+    scene: "simple-shear cuboid (paper Sect. 3.3.1)",
+    command: "prepare cuboid",
+};
 
 /// Writes the cuboid case into `dir` under the case-directory policy
 /// ([`super::case_dir`]: built beside and renamed into place; an existing case replaced
@@ -488,41 +478,30 @@ fn write_cuboid_files(
     model: &ModelSpec,
 ) -> Result<Vec<PathBuf>, CaseError> {
     let params = &source.params;
-    for sub in ["system", "constant", "0"] {
-        let d = root.join(sub);
-        fs::create_dir_all(&d).map_err(io_err(&d))?;
-    }
-    let mut written = Vec::new();
-    let mut put = |rel: &str, w: FoamFileWriter| -> Result<(), CaseError> {
-        let p = root.join(rel);
-        w.write(&p)?;
-        written.push(p);
-        Ok(())
-    };
-    put("system/blockMeshDict", block_mesh_dict(spec))?;
-    put("system/controlDict", control_dict(spec, source, model)?)?;
-    put("system/fvSchemes", fv_schemes())?;
-    put("system/fvSolution", fv_solution())?;
-    put("system/decomposeParDict", decompose_par_dict(2))?;
-    put(
+    let mut files = CaseFiles::create(root, BANNER)?;
+    files.put("system/blockMeshDict", block_mesh_dict(spec))?;
+    files.put("system/controlDict", control_dict(spec, source, model)?)?;
+    files.put("system/fvSchemes", fv_schemes())?;
+    files.put("system/fvSolution", fv_solution())?;
+    files.put("system/decomposeParDict", decompose_par_dict(2))?;
+    files.put(
         "constant/transportProperties",
         transport_properties(spec, params),
     )?;
-    put("constant/turbulenceProperties", turbulence_properties())?;
+    files.put("constant/turbulenceProperties", turbulence_properties())?;
     if spec.viscosity == Viscosity::Anisotropic {
-        put("constant/fvOptions", fv_options(spec, params)?)?;
+        files.put("constant/fvOptions", fv_options(spec, params)?)?;
     }
-    put("0/U", velocity_field(spec))?;
-    put("0/p", pressure_field())?;
-    put("0/A", orientation_field(spec))?;
-
-    let copy = root.join(PARAMS_COPY);
-    let mut text = source.copy_header("prepare cuboid", FUNCTION_OBJECT);
-    text.push_str(";\n# foamfit crosscheck reads those and compares them with this file.\n");
-    text.push_str(&source.text);
-    crate::fsutil::write_atomic(&copy, text.as_bytes()).map_err(io_err(&copy))?;
-    written.push(copy);
-    Ok(written)
+    files.put("0/U", velocity_field(spec))?;
+    files.put("0/p", pressure_field())?;
+    files.put("0/A", orientation_field(spec))?;
+    files.params_copy(
+        source,
+        FUNCTION_OBJECT,
+        ";\n# foamfit crosscheck reads those and compares them with this file.\n",
+        &source.text,
+    )?;
+    Ok(files.into_written())
 }
 
 fn block_mesh_dict(spec: &CuboidSpec) -> FoamFileWriter {
@@ -565,26 +544,13 @@ fn block_mesh_dict(spec: &CuboidSpec) -> FoamFileWriter {
                 .into(),
         );
     }
-    let body = Dict::new()
-        .comment(format!(
-            "Cuboid of {l1} x {l2} x {l3} m, {nx} x {ny} x {nz} cells: x1 is the shear gradient\n\
+    let about = format!(
+        "Cuboid of {l1} x {l2} x {l3} m, {nx} x {ny} x {nz} cells: x1 is the shear gradient\n\
              (walls x1Min/x1Max), x2 the flow direction, x3 neutral. Cell order: x1 fastest,\n\
              then x2, then x3 (0/U relies on it)."
-        ))
-        .entry("scale", 1)
-        .blank()
-        .entry("vertices", Value::list(vertices))
-        .blank()
-        .entry("blocks", Value::list([hex]))
-        .blank()
-        .entry("boundary", Value::List(boundary));
-    file(
-        "dictionary",
-        "system",
-        "blockMeshDict",
-        "Mesh: one hex block.",
-        body,
-    )
+    );
+    let body = one_block_mesh(about, vertices, hex, boundary);
+    BANNER.dictionary("system", "blockMeshDict", "Mesh: one hex block.", body)
 }
 
 fn control_dict(
@@ -592,69 +558,39 @@ fn control_dict(
     source: &ParamsSource,
     model: &ModelSpec,
 ) -> Result<FoamFileWriter, CaseError> {
-    let params = &source.params;
-    let lib = spec
-        .plugin_library
-        .to_str()
-        .ok_or_else(|| {
-            CaseError::Settings(format!(
-                "plugin library path {} is not UTF-8",
-                spec.plugin_library.display()
-            ))
-        })?
-        .to_string();
-    let libs = Value::list([Value::string(lib.clone())]);
-    let r = params.fiber.aspect_ratio;
-    let rule = match params.fiber.equivalent {
-        Equivalent::Zhang => format!(
-            "Zhang et al. 2011 (paper eq. 17),\n\
-             r_e = 0.000035 r^3 - 0.00467 r^2 + 0.764 r + 0.404, of the geometric r = {r}"
-        ),
-        Equivalent::None => {
-            format!("the geometric aspect ratio r = {r} as it is (equivalent = \"none\")")
-        }
-    };
-    let mut object = FiberOrientation::new(vec![lib.clone()], "A", *model);
-    object.projection = spec.projection;
-    if spec.max_strain_per_substep > 0.0 {
-        object.max_strain_per_substep = Some(spec.max_strain_per_substep);
-    }
-    let mut fo = object
-        .to_dict()
-        .before("field", Dict::new().blank())
-        .before(
-            "model",
-            Dict::new().blank().comment(format!(
-                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
-                source.path.display(),
-                source.sha256()
-            )),
-        )
-        .before(
-            "aspectRatio",
-            Dict::new().comment(format!(
-                "Effective aspect ratio (what the model uses): {rule}"
-            )),
-        )
-        .before(
-            "projection",
-            Dict::new().blank().comment(
+    let lib = plugin_library(&spec.plugin_library)?;
+    let object =
+        fiber_orientation_object(&lib, model, spec.projection, spec.max_strain_per_substep);
+    let fo = annotated_fiber_orientation(
+        &object,
+        &FiberOrientationNotes {
+            source,
+            model_note: "",
+            aspect_rule: aspect_ratio_rule(&source.params, ""),
+            projection: Some(
                 "Clip negative eigenvalues and renormalise after each step (explicit Euler from\n\
                  diag(1,0,0) leaves the positive semi-definite set by about -dt^2 in the first\n\
                  step); foamfit crosscheck integrates with the same setting (--project).",
             ),
-        );
-    if object.substeps() {
-        fo = fo.before(
-            "maxStrainPerSubstep",
-            Dict::new().comment(
-                "RK4 sub-steps of the source, at most this strain dt|L| each\n\
+            substeps: "RK4 sub-steps of the source, at most this strain dt|L| each\n\
                  (--max-strain-per-substep; foamfit crosscheck then checks against dopri5)",
-            ),
-        );
-    }
+        },
+    );
     let n_steps = spec.n_steps();
-    let end_time = n_steps as f64 * spec.dt;
+    let run = RunControl {
+        continue_from_latest: false,
+        end_time: n_steps as f64 * spec.dt,
+        end_note: Some(format!("{n_steps} steps of deltaT")),
+        delta_t: spec.dt,
+        delta_t_note: None,
+        write_control: "timeStep",
+        write_interval: Value::from(spec.write_every),
+        purge_write: 0,
+        write_format: spec.format.name(),
+        write_precision: 17,
+        compress: spec.compress,
+        time_precision: 10,
+    };
     let body = Dict::new()
         .entry("application", Value::word(SOLVER))
         .blank()
@@ -663,31 +599,13 @@ fn control_dict(
              by absolute path; loaded at the top level so that the fvOption type is known\n\
              when the solver builds its fvOptions.",
         )
-        .entry("libs", libs)
-        .blank()
-        .entry("startFrom", Value::word("startTime"))
-        .entry("startTime", 0)
-        .entry("stopAt", Value::word("endTime"))
-        .comment(format!("{n_steps} steps of deltaT"))
-        .entry("endTime", end_time)
-        .entry("deltaT", spec.dt)
-        .blank()
-        .entry("writeControl", Value::word("timeStep"))
-        .entry("writeInterval", spec.write_every)
-        .entry("purgeWrite", 0)
-        .entry("writeFormat", Value::word(spec.format.name()))
-        .entry("writePrecision", 17)
-        .entry(
-            "writeCompression",
-            Value::word(if spec.compress { "on" } else { "off" }),
-        )
-        .entry("timeFormat", Value::word("general"))
-        .entry("timePrecision", 10)
-        .entry("runTimeModifiable", Value::word("false"))
+        .entry("libs", Value::list([Value::string(lib)]))
+        .blank();
+    let body = run
+        .append_to(body)
         .blank()
         .sub("functions", Dict::new().sub(FUNCTION_OBJECT, fo));
-    Ok(file(
-        "dictionary",
+    Ok(BANNER.dictionary(
         "system",
         "controlDict",
         &format!(
@@ -699,74 +617,41 @@ fn control_dict(
 }
 
 fn fv_schemes() -> FoamFileWriter {
-    let body = Dict::new()
-        .sub(
-            "ddtSchemes",
-            Dict::new()
-                .comment("Euler: the orientation update is explicit Euler in time")
-                .entry("default", Value::word("Euler")),
+    let div = Dict::new()
+        .entry("default", Value::word("none"))
+        .entry("div(phi,U)", Value::seq(["Gauss", "linear"]))
+        .entry(
+            "div((nuEff*dev2(T(grad(U)))))",
+            Value::seq(["Gauss", "linear"]),
         )
-        .blank()
-        .sub(
-            "gradSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear"])),
-        )
-        .blank()
-        .sub(
-            "divSchemes",
-            Dict::new()
-                .entry("default", Value::word("none"))
-                .entry("div(phi,U)", Value::seq(["Gauss", "linear"]))
-                .entry(
-                    "div((nuEff*dev2(T(grad(U)))))",
-                    Value::seq(["Gauss", "linear"]),
-                )
-                .comment("Not \"bounded\": the function object subtracts div(phi) A itself")
-                .entry("div(phi,A)", Value::seq(["Gauss", "upwind"]))
-                .comment("The anisotropicViscosity fvOption's explicit stress")
-                .entry("div(tauFiber)", Value::seq(["Gauss", "linear"])),
-        )
-        .blank()
-        .sub(
-            "laplacianSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear", "corrected"])),
-        )
-        .blank()
-        .sub(
-            "interpolationSchemes",
-            Dict::new().entry("default", Value::word("linear")),
-        )
-        .blank()
-        .sub(
-            "snGradSchemes",
-            Dict::new().entry("default", Value::word("corrected")),
-        );
-    file("dictionary", "system", "fvSchemes", "Schemes.", body)
+        .comment("Not \"bounded\": the function object subtracts div(phi) A itself")
+        .entry("div(phi,A)", Value::seq(["Gauss", "upwind"]))
+        .comment("The anisotropicViscosity fvOption's explicit stress")
+        .entry("div(tauFiber)", Value::seq(["Gauss", "linear"]));
+    let body = case_files::fv_schemes(
+        Some("Euler: the orientation update is explicit Euler in time"),
+        None,
+        div,
+    );
+    BANNER.dictionary("system", "fvSchemes", "Schemes.", body)
 }
 
 fn fv_solution() -> FoamFileWriter {
-    let solver = |s: &str, pre: (&str, &str), tol: f64| {
-        Dict::new()
-            .entry("solver", Value::word(s))
-            .entry(pre.0, Value::word(pre.1))
-            .entry("tolerance", tol)
-            .entry("relTol", 0)
-    };
     let body = Dict::new()
         .sub(
             "solvers",
             Dict::new()
-                .sub("p", solver("PCG", ("preconditioner", "DIC"), 1e-12))
+                .sub("p", linear_solver("PCG", "DIC", 1e-12, 0.0))
                 .sub("pFinal", Dict::new().raw("$p;"))
                 .sub(
                     "(U|UFinal)",
-                    solver("smoothSolver", ("smoother", "symGaussSeidel"), 1e-12),
+                    linear_solver("smoothSolver", "symGaussSeidel", 1e-12, 0.0),
                 )
                 .comment(
                     "Orientation (fiberOrientation function object); tight, so that a\n\
                      uniform A is updated exactly by explicit Euler",
                 )
-                .sub("A", solver("PBiCGStab", ("preconditioner", "DILU"), 1e-14)),
+                .sub("A", linear_solver("PBiCGStab", "DILU", 1e-14, 0.0)),
         )
         .blank()
         .sub(
@@ -786,37 +671,10 @@ fn fv_solution() -> FoamFileWriter {
                 .entry("pRefCell", 0)
                 .entry("pRefValue", 0),
         );
-    file("dictionary", "system", "fvSolution", "Solvers.", body)
+    BANNER.dictionary("system", "fvSolution", "Solvers.", body)
 }
 
-/// `system/decomposeParDict` for `n` subdomains: `simple`, `n` slabs along x2 (Debian's
-/// scotch, metis and kahip decomposition libraries are stubs that only print an error).
-pub fn decompose_par_dict(n: usize) -> FoamFileWriter {
-    let body = Dict::new()
-        .comment(
-            "`foamfit run --np N` rewrites this file when numberOfSubdomains differs from N.\n\
-             Debian's scotch, metis and kahip libraries are stubs: simple slabs along x2.",
-        )
-        .entry("numberOfSubdomains", n)
-        .entry("method", Value::word("simple"))
-        .blank()
-        .sub(
-            "simpleCoeffs",
-            Dict::new()
-                .entry(
-                    "n",
-                    Value::list([1, n.min(i32::MAX as usize) as i32, 1].map(Value::from)),
-                )
-                .entry("delta", 0.001),
-        );
-    file(
-        "dictionary",
-        "system",
-        "decomposeParDict",
-        "Decomposition for parallel runs.",
-        body,
-    )
-}
+pub use super::case_files::decompose_par_dict;
 
 fn transport_properties(spec: &CuboidSpec, params: &Params) -> FoamFileWriter {
     let nu = implicit_viscosity(spec, params);
@@ -860,8 +718,7 @@ fn transport_properties(spec: &CuboidSpec, params: &Params) -> FoamFileWriter {
         .comment(comment)
         .entry("transportModel", Value::word("Newtonian"))
         .entry("nu", nu);
-    file(
-        "dictionary",
+    BANNER.dictionary(
         "constant",
         "transportProperties",
         "Viscosity (kinematic, m2/s).",
@@ -870,8 +727,7 @@ fn transport_properties(spec: &CuboidSpec, params: &Params) -> FoamFileWriter {
 }
 
 fn turbulence_properties() -> FoamFileWriter {
-    file(
-        "dictionary",
+    BANNER.dictionary(
         "constant",
         "turbulenceProperties",
         "Laminar flow.",
@@ -915,8 +771,7 @@ fn fv_options(spec: &CuboidSpec, params: &Params) -> Result<FoamFileWriter, Case
     let body = Dict::new()
         .comment("Anisotropic (Pipes) viscosity of the suspension, paper eqs. 9-11")
         .sub("fiberViscosity", fiber);
-    Ok(file(
-        "dictionary",
+    Ok(BANNER.dictionary(
         "constant",
         "fvOptions",
         "Fiber stress in the momentum equation.",
@@ -961,7 +816,7 @@ fn velocity_field(spec: &CuboidSpec) -> FoamFileWriter {
                     Dict::new().entry("type", Value::word("zeroGradient")),
                 ),
         );
-    file("volVectorField", "0", "U", "Velocity.", body)
+    BANNER.file("volVectorField", "0", "U", "Velocity.", body)
 }
 
 fn pressure_field() -> FoamFileWriter {
@@ -974,7 +829,7 @@ fn pressure_field() -> FoamFileWriter {
             "boundaryField",
             Dict::new().sub(".*", Dict::new().entry("type", Value::word("zeroGradient"))),
         );
-    file("volScalarField", "0", "p", "Kinematic pressure.", body)
+    BANNER.file("volScalarField", "0", "p", "Kinematic pressure.", body)
 }
 
 fn orientation_field(spec: &CuboidSpec) -> FoamFileWriter {
@@ -991,7 +846,7 @@ fn orientation_field(spec: &CuboidSpec) -> FoamFileWriter {
                 Dict::new().entry("type", Value::word("zeroGradient")),
             ),
         );
-    file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
+    BANNER.file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
 }
 
 #[cfg(test)]

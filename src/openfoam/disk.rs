@@ -35,15 +35,16 @@
 //! * `foamfitParams.toml`: a copy of the parameters file.
 
 use std::f64::consts::PI;
-use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::case::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT, PARAMS_COPY};
+use super::case::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT};
 use super::case_dir::write_case_dir;
+use super::case_files::{
+    self, annotated_fiber_orientation, aspect_ratio_rule, fiber_orientation_object, one_block_mesh,
+    plugin_library, scalar_transport, Banner, CaseFiles, FiberOrientationNotes, RunControl,
+};
 use super::dict::{Dict, FoamFileWriter, Value};
-use super::plugin::FiberOrientation;
 use crate::hele_shaw::HeleShaw;
-use crate::material::Equivalent;
 use crate::model::ModelSpec;
 
 /// The application the disk runs.
@@ -309,13 +310,6 @@ pub struct DiskSummary {
     pub replaced: bool,
 }
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
-    move |source| CaseError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// Writes the disk case into `dir` (see the module documentation).
 pub fn write_disk(
     dir: &Path,
@@ -342,15 +336,11 @@ pub fn write_disk(
     })
 }
 
-fn file(class: &str, location: &str, object: &str, what: &str, body: Dict) -> FoamFileWriter {
-    FoamFileWriter::new(class, object)
-        .location(location)
-        .banner(format!(
-            "foamfit {}: centre-gated disk (Bay & Tucker 1992), frozen Hele-Shaw flow\n{what}\nWritten by `foamfit prepare disk`; regenerate rather than edit.",
-            env!("CARGO_PKG_VERSION")
-        ))
-        .body(body)
-}
+/// The banner of the disk's files.
+const BANNER: Banner = Banner {
+    scene: "centre-gated disk (Bay & Tucker 1992), frozen Hele-Shaw flow",
+    command: "prepare disk",
+};
 
 fn write_files(
     root: &Path,
@@ -358,39 +348,24 @@ fn write_files(
     source: &ParamsSource,
     model: &ModelSpec,
 ) -> Result<(), CaseError> {
-    for sub in ["system", "constant", "0"] {
-        let d = root.join(sub);
-        fs::create_dir_all(&d).map_err(io_err(&d))?;
-    }
-    let put = |rel: &str, w: FoamFileWriter| -> Result<(), CaseError> {
-        w.write(&root.join(rel))?;
-        Ok(())
-    };
-    put("system/blockMeshDict", block_mesh_dict(spec))?;
-    put("system/controlDict", control_dict(spec, source, model)?)?;
-    put("system/fvSchemes", fv_schemes(spec))?;
-    put("system/fvSolution", fv_solution())?;
-    put(DISK_RECORD, record(spec))?;
-    put(
+    let mut files = CaseFiles::create(root, BANNER)?;
+    files.put("system/blockMeshDict", block_mesh_dict(spec))?;
+    files.put("system/controlDict", control_dict(spec, source, model)?)?;
+    files.put("system/fvSchemes", fv_schemes(spec))?;
+    files.put("system/fvSolution", fv_solution())?;
+    files.put(DISK_RECORD, record(spec))?;
+    files.put(
         "constant/transportProperties",
-        file(
-            "dictionary",
-            "constant",
-            "transportProperties",
-            "Diffusivity of the dummy scalar T (scalarTransportFoam needs one).",
-            Dict::new().entry("DT", Value::Raw("DT [0 2 -1 0 0 0 0] 0".into())),
-        ),
+        scalar_transport::transport_properties(BANNER, 0.0),
     )?;
-    put("0/U", velocity_field(spec))?;
-    put("0/phi", flux_field(spec))?;
-    put("0/A", orientation_field(spec))?;
-    put("0/T", dummy_scalar())?;
-    let copy = root.join(PARAMS_COPY);
-    let mut text = source.copy_header("prepare disk", FUNCTION_OBJECT);
-    text.push_str(".\n");
-    text.push_str(&source.text);
-    crate::fsutil::write_atomic(&copy, text.as_bytes()).map_err(io_err(&copy))?;
-    Ok(())
+    files.put("0/U", velocity_field(spec))?;
+    files.put("0/phi", flux_field(spec))?;
+    files.put("0/A", orientation_field(spec))?;
+    files.put(
+        "0/T",
+        scalar_transport::dummy_scalar(BANNER, disk_boundary(Value::uniform(&[0.0]))),
+    )?;
+    files.params_copy(source, FUNCTION_OBJECT, ".\n", &source.text)
 }
 
 fn block_mesh_dict(spec: &DiskSpec) -> FoamFileWriter {
@@ -434,27 +409,14 @@ fn block_mesh_dict(spec: &DiskSpec) -> FoamFileWriter {
                 .into(),
         );
     }
-    let body = Dict::new()
-        .comment(format!(
-            "Wedge of {} degrees about the x3 axis, symmetric about the x1 axis (cell centres\n\
+    let about = format!(
+        "Wedge of {} degrees about the x3 axis, symmetric about the x1 axis (cell centres\n\
              at x2 = 0): r = x1 from {ri} to {ro} m, gap {} m (x3 from -b to b). Cells\n\
              {} x 1 x {}, x1 fastest, then x3 (0/U and 0/phi rely on this order).",
-            spec.wedge_deg, spec.gap, spec.cells_radial, spec.cells_gap
-        ))
-        .entry("scale", 1)
-        .blank()
-        .entry("vertices", Value::list(vertices))
-        .blank()
-        .entry("blocks", Value::list([hex]))
-        .blank()
-        .entry("boundary", Value::List(boundary));
-    file(
-        "dictionary",
-        "system",
-        "blockMeshDict",
-        "Mesh: one wedge block.",
-        body,
-    )
+        spec.wedge_deg, spec.gap, spec.cells_radial, spec.cells_gap
+    );
+    let body = one_block_mesh(about, vertices, hex, boundary);
+    BANNER.dictionary("system", "blockMeshDict", "Mesh: one wedge block.", body)
 }
 
 fn control_dict(
@@ -462,58 +424,21 @@ fn control_dict(
     source: &ParamsSource,
     model: &ModelSpec,
 ) -> Result<FoamFileWriter, CaseError> {
-    let params = &source.params;
-    let lib = spec
-        .plugin_library
-        .to_str()
-        .ok_or_else(|| {
-            CaseError::Settings(format!(
-                "plugin library path {} is not UTF-8",
-                spec.plugin_library.display()
-            ))
-        })?
-        .to_string();
-    let libs = Value::list([Value::string(lib.clone())]);
-    let rule = match params.fiber.equivalent {
-        Equivalent::Zhang => format!(
-            "Zhang et al. 2011 (paper eq. 17) of the geometric r = {}",
-            params.fiber.aspect_ratio
-        ),
-        Equivalent::None => format!(
-            "the geometric aspect ratio r = {} as it is",
-            params.fiber.aspect_ratio
-        ),
-    };
-    let mut object = FiberOrientation::new(vec![lib], "A", *model);
-    object.projection = spec.projection;
-    if spec.max_strain_per_substep > 0.0 {
-        object.max_strain_per_substep = Some(spec.max_strain_per_substep);
-    }
-    let mut fo = object
-        .to_dict()
-        .before("field", Dict::new().blank())
-        .before(
-            "model",
-            Dict::new().blank().comment(format!(
-                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).",
-                source.path.display(),
-                source.sha256()
-            )),
-        )
-        .before(
-            "aspectRatio",
-            Dict::new().comment(format!("Effective aspect ratio: {rule}")),
-        )
-        .before("projection", Dict::new().blank());
-    if object.substeps() {
-        fo = fo.before(
-            "maxStrainPerSubstep",
-            Dict::new().comment(
+    let lib = plugin_library(&spec.plugin_library)?;
+    let object =
+        fiber_orientation_object(&lib, model, spec.projection, spec.max_strain_per_substep);
+    let fo = annotated_fiber_orientation(
+        &object,
+        &FiberOrientationNotes {
+            source,
+            model_note: "",
+            aspect_rule: aspect_ratio_rule(&source.params, ""),
+            projection: None,
+            substeps:
                 "RK4 sub-steps of the source (--max-strain-per-substep): the steady state then\n\
                  carries the splitting error of the pseudo time step (docs/disk.md)",
-            ),
-        );
-    }
+        },
+    );
     let grad = Dict::new()
         .entry("type", Value::word("grad"))
         .entry(
@@ -556,7 +481,26 @@ fn control_dict(
         })
         .entry("satisfiedAction", Value::word("end"));
     let dt = spec.time_step();
-    let end_time = dt * spec.max_steps as f64;
+    let run = RunControl {
+        continue_from_latest: false,
+        end_time: dt * spec.max_steps as f64,
+        end_note: Some(format!(
+            "At most {} steps; the runTimeControl function object ends the run at the steady state",
+            spec.max_steps
+        )),
+        delta_t: dt,
+        delta_t_note: Some(format!(
+            "{DT_FACTOR} / max |L| over the cell centres (max |L| = {:.6e} 1/s) unless --dt",
+            spec.max_gradient()
+        )),
+        write_control: "timeStep",
+        write_interval: Value::from(spec.write_every),
+        purge_write: 2,
+        write_format: "ascii",
+        write_precision: 17,
+        compress: false,
+        time_precision: 12,
+    };
     let body = Dict::new()
         .comment(
             "scalarTransportFoam reads U and phi (from 0/phi) and never changes them; its\n\
@@ -565,42 +509,17 @@ fn control_dict(
         )
         .entry("application", Value::word(DISK_SOLVER))
         .blank()
-        .entry("libs", libs)
-        .blank()
-        .entry("startFrom", Value::word("startTime"))
-        .entry("startTime", 0)
-        .entry("stopAt", Value::word("endTime"))
-        .comment(format!(
-            "At most {} steps; the runTimeControl function object ends the run at the steady state",
-            spec.max_steps
-        ))
-        .entry("endTime", end_time)
-        .comment(format!(
-            "{DT_FACTOR} / max |L| over the cell centres (max |L| = {:.6e} 1/s) unless --dt",
-            spec.max_gradient()
-        ))
-        .entry("deltaT", dt)
-        .blank()
-        .entry("writeControl", Value::word("timeStep"))
-        .entry("writeInterval", spec.write_every)
-        .entry("purgeWrite", 2)
-        .entry("writeFormat", Value::word("ascii"))
-        .entry("writePrecision", 17)
-        .entry("writeCompression", Value::word("off"))
-        .entry("timeFormat", Value::word("general"))
-        .entry("timePrecision", 12)
-        .entry("runTimeModifiable", Value::word("false"))
-        .blank()
-        .sub(
-            "functions",
-            Dict::new()
-                .sub(FUNCTION_OBJECT, fo)
-                .comment("After fiberOrientation: it sees this step's A residual")
-                .sub("steadyState", steady)
-                .sub("gradU", grad),
-        );
-    Ok(file(
-        "dictionary",
+        .entry("libs", Value::list([Value::string(lib)]))
+        .blank();
+    let body = run.append_to(body).blank().sub(
+        "functions",
+        Dict::new()
+            .sub(FUNCTION_OBJECT, fo)
+            .comment("After fiberOrientation: it sees this step's A residual")
+            .sub("steadyState", steady)
+            .sub("gradU", grad),
+    );
+    Ok(BANNER.dictionary(
         "system",
         "controlDict",
         &format!(
@@ -613,62 +532,22 @@ fn control_dict(
 
 fn fv_schemes(spec: &DiskSpec) -> FoamFileWriter {
     let scheme = format!("Gauss {}", spec.div_scheme.entry());
-    let body = Dict::new()
-        .sub(
-            "ddtSchemes",
-            Dict::new()
-                .comment("Pseudo time: only the steady state is used")
-                .entry("default", Value::word("Euler")),
-        )
-        .blank()
-        .sub(
-            "gradSchemes",
-            Dict::new()
-                .comment("Also the velocity gradient the plugin uses (fvc::grad(U))")
-                .entry("default", Value::seq(["Gauss", "linear"])),
-        )
-        .blank()
-        .sub(
-            "divSchemes",
-            Dict::new()
-                .entry("default", Value::word("none"))
-                .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
-                .comment("The orientation (--div-scheme); not \"bounded\"")
-                .entry("div(phi,A)", Value::Raw(scheme)),
-        )
-        .blank()
-        .sub(
-            "laplacianSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear", "corrected"])),
-        )
-        .blank()
-        .sub(
-            "interpolationSchemes",
-            Dict::new().entry("default", Value::word("linear")),
-        )
-        .blank()
-        .sub(
-            "snGradSchemes",
-            Dict::new().entry("default", Value::word("corrected")),
-        );
-    file("dictionary", "system", "fvSchemes", "Schemes.", body)
+    let div = Dict::new()
+        .entry("default", Value::word("none"))
+        .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
+        .comment("The orientation (--div-scheme); not \"bounded\"")
+        .entry("div(phi,A)", Value::Raw(scheme));
+    let body = case_files::fv_schemes(
+        Some("Pseudo time: only the steady state is used"),
+        Some("Also the velocity gradient the plugin uses (fvc::grad(U))"),
+        div,
+    );
+    BANNER.dictionary("system", "fvSchemes", "Schemes.", body)
 }
 
 fn fv_solution() -> FoamFileWriter {
-    let solver = |s: &str, pre: (&str, &str), tol: f64| {
-        Dict::new()
-            .entry("solver", Value::word(s))
-            .entry(pre.0, Value::word(pre.1))
-            .entry("tolerance", tol)
-            .entry("relTol", 0)
-    };
     let body = Dict::new()
-        .sub(
-            "solvers",
-            Dict::new()
-                .sub("T", solver("PBiCGStab", ("preconditioner", "DILU"), 1e-12))
-                .sub("A", solver("PBiCGStab", ("preconditioner", "DILU"), 1e-14)),
-        )
+        .sub("solvers", scalar_transport::solvers())
         .blank()
         .sub(
             "SIMPLE",
@@ -678,7 +557,7 @@ fn fv_solution() -> FoamFileWriter {
                      solves it after the solver's T, and T's solve at the next time clears it)",
             ),
         );
-    file("dictionary", "system", "fvSolution", "Solvers.", body)
+    BANNER.dictionary("system", "fvSolution", "Solvers.", body)
 }
 
 fn record(spec: &DiskSpec) -> FoamFileWriter {
@@ -694,13 +573,7 @@ fn record(spec: &DiskSpec) -> FoamFileWriter {
         .entry("divScheme", Value::string(spec.div_scheme.entry()))
         .entry("maxStrainPerSubstep", spec.max_strain_per_substep)
         .entry("aInlet", Value::list(spec.a_inlet));
-    file(
-        "dictionary",
-        "system",
-        "foamfitDisk",
-        "Geometry and flow.",
-        body,
-    )
+    BANNER.dictionary("system", "foamfitDisk", "Geometry and flow.", body)
 }
 
 fn velocity_field(spec: &DiskSpec) -> FoamFileWriter {
@@ -748,7 +621,7 @@ fn velocity_field(spec: &DiskSpec) -> FoamFileWriter {
                     Dict::new().entry("type", Value::word("noSlip")),
                 ),
         );
-    file("volVectorField", "0", "U", "Velocity (prescribed).", body)
+    BANNER.file("volVectorField", "0", "U", "Velocity (prescribed).", body)
 }
 
 /// The exact face fluxes in blockMesh's face order: internal faces by owner cell, for
@@ -807,13 +680,33 @@ fn flux_field(spec: &DiskSpec) -> FoamFileWriter {
                 .sub("(front|back)", zero("wedge"))
                 .sub("(bottom|top)", zero("calculated")),
         );
-    file(
+    BANNER.file(
         "surfaceScalarField",
         "0",
         "phi",
         "Face flux (prescribed).",
         body,
     )
+}
+
+/// The disk's boundaryField for a transported field: `inlet_value` at the inlet, the
+/// wedge's front and back, zero gradient elsewhere.
+fn disk_boundary(inlet_value: Value) -> Dict {
+    Dict::new()
+        .sub(
+            "inlet",
+            Dict::new()
+                .entry("type", Value::word("fixedValue"))
+                .entry("value", inlet_value),
+        )
+        .sub(
+            "(front|back)",
+            Dict::new().entry("type", Value::word("wedge")),
+        )
+        .sub(
+            "(outlet|bottom|top)",
+            Dict::new().entry("type", Value::word("zeroGradient")),
+        )
 }
 
 fn orientation_field(spec: &DiskSpec) -> FoamFileWriter {
@@ -825,51 +718,9 @@ fn orientation_field(spec: &DiskSpec) -> FoamFileWriter {
         .blank()
         .sub(
             "boundaryField",
-            Dict::new()
-                .sub(
-                    "inlet",
-                    Dict::new()
-                        .entry("type", Value::word("fixedValue"))
-                        .entry("value", Value::uniform(&spec.a_inlet)),
-                )
-                .sub(
-                    "(front|back)",
-                    Dict::new().entry("type", Value::word("wedge")),
-                )
-                .sub(
-                    "(outlet|bottom|top)",
-                    Dict::new().entry("type", Value::word("zeroGradient")),
-                ),
+            disk_boundary(Value::uniform(&spec.a_inlet)),
         );
-    file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
-}
-
-fn dummy_scalar() -> FoamFileWriter {
-    let body = Dict::new()
-        .comment("Dummy scalar of scalarTransportFoam: zero everywhere.")
-        .entry("dimensions", Value::dimensions([0; 7]))
-        .blank()
-        .entry("internalField", Value::uniform(&[0.0]))
-        .blank()
-        .sub(
-            "boundaryField",
-            Dict::new()
-                .sub(
-                    "inlet",
-                    Dict::new()
-                        .entry("type", Value::word("fixedValue"))
-                        .entry("value", Value::uniform(&[0.0])),
-                )
-                .sub(
-                    "(front|back)",
-                    Dict::new().entry("type", Value::word("wedge")),
-                )
-                .sub(
-                    "(outlet|bottom|top)",
-                    Dict::new().entry("type", Value::word("zeroGradient")),
-                ),
-        );
-    file("volScalarField", "0", "T", "Dummy scalar.", body)
+    BANNER.file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
 }
 
 #[cfg(test)]

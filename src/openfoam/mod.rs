@@ -11,6 +11,9 @@
 //!   readers ([`crosscheck`], [`run`]);
 //! * [`case`], [`disk`], [`plate`], [`slab`]: the case writers (cuboid, centre-gated disk,
 //!   injection-moulded plate, the compare demo's slab);
+//! * [`case_files`]: what every case writer writes alike (file set and banner, controlDict's
+//!   run control, the annotated `fiberOrientation` object, fvSchemes' common entries, the
+//!   linear solvers, scalarTransportFoam's dummy scalar, decomposeParDict);
 //! * [`case_dir`]: the one policy for writing, replacing (`--force`) and cleaning a case
 //!   directory (a manifest of what foamfit wrote; nothing of a user's is removed);
 //! * [`error`]: [`FoamError`], which names the file, the line or byte offset and the
@@ -18,6 +21,7 @@
 
 pub mod case;
 pub mod case_dir;
+pub mod case_files;
 pub mod crosscheck;
 pub mod dict;
 pub mod disk;

@@ -29,14 +29,16 @@
 //! These are the settings of `tests/data/compare/make-slab.sh`, which made the golden
 //! output before this writer existed (tests/slab.rs checks that both write the same case).
 
-use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::case::{decompose_par_dict, plugin_model, CaseError, ParamsSource, PARAMS_COPY};
+use super::case::{decompose_par_dict, plugin_model, CaseError, ParamsSource};
 use super::case_dir::write_case_dir;
+use super::case_files::{
+    self, annotated_fiber_orientation, aspect_ratio_rule, fiber_orientation_object, one_block_mesh,
+    plugin_library, scalar_transport, Banner, CaseFiles, FiberOrientationNotes, RunControl,
+};
 use super::dict::{Dict, FoamFileWriter, Value};
-use super::plugin::FiberOrientation;
-use crate::material::{Equivalent, PHI_MAX_HEXAGONAL};
+use crate::material::PHI_MAX_HEXAGONAL;
 use crate::model::ModelSpec;
 use crate::params::Params;
 
@@ -218,13 +220,6 @@ pub struct SlabSummary {
     pub replaced: bool,
 }
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
-    move |source| CaseError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// Writes the slab case into `dir` under the case-directory policy
 /// ([`super::case_dir`]), with the model of `source` and its fiber replaced by `fiber`.
 pub fn write_slab(
@@ -254,15 +249,11 @@ pub fn write_slab(
     })
 }
 
-fn file(class: &str, location: &str, object: &str, what: &str, body: Dict) -> FoamFileWriter {
-    FoamFileWriter::new(class, object)
-        .location(location)
-        .banner(format!(
-            "foamfit {}: slab with a fixed asymmetric channel flow (docs/compare.md)\n{what}\nWritten by `foamfit prepare slab`; regenerate rather than edit.",
-            env!("CARGO_PKG_VERSION")
-        ))
-        .body(body)
-}
+/// The banner of the slab's files.
+const BANNER: Banner = Banner {
+    scene: "slab with a fixed asymmetric channel flow (docs/compare.md)",
+    command: "prepare slab",
+};
 
 fn write_files(
     root: &Path,
@@ -272,55 +263,43 @@ fn write_files(
     fiber: &FiberOverride,
     model: &ModelSpec,
 ) -> Result<(), CaseError> {
-    for sub in ["system", "constant", "0"] {
-        let d = root.join(sub);
-        fs::create_dir_all(&d).map_err(io_err(&d))?;
-    }
-    let put = |rel: &str, w: FoamFileWriter| -> Result<(), CaseError> {
-        w.write(&root.join(rel))?;
-        Ok(())
-    };
-    put("system/blockMeshDict", block_mesh_dict(spec))?;
-    put(
+    let mut files = CaseFiles::create(root, BANNER)?;
+    files.put("system/blockMeshDict", block_mesh_dict(spec))?;
+    files.put(
         "system/controlDict",
         control_dict(spec, source, params, fiber, model)?,
     )?;
-    put("system/fvSchemes", fv_schemes())?;
-    put("system/fvSolution", fv_solution())?;
-    put("system/decomposeParDict", decompose_par_dict(2))?;
-    put(
+    files.put("system/fvSchemes", fv_schemes())?;
+    files.put("system/fvSolution", fv_solution())?;
+    files.put("system/decomposeParDict", decompose_par_dict(2))?;
+    files.put(
         "constant/transportProperties",
-        file(
-            "dictionary",
-            "constant",
-            "transportProperties",
-            "Diffusivity of the dummy scalar T (scalarTransportFoam needs one).",
-            Dict::new().entry("DT", Value::Raw("DT [0 2 -1 0 0 0 0] 1e-9".into())),
+        scalar_transport::transport_properties(BANNER, 1e-9),
+    )?;
+    files.put("0/U", velocity_field(spec))?;
+    files.put("0/A", orientation_field(spec))?;
+    files.put(
+        "0/T",
+        scalar_transport::dummy_scalar(
+            BANNER,
+            Dict::new().sub(".*", Dict::new().entry("type", Value::word("zeroGradient"))),
         ),
     )?;
-    put("0/U", velocity_field(spec))?;
-    put("0/A", orientation_field(spec))?;
-    put("0/T", dummy_scalar())?;
-    let copy = root.join(PARAMS_COPY);
-    let mut text = source.copy_header("prepare slab", SLAB_FUNCTION_OBJECT);
-    text.push_str(".\n");
     if fiber.is_empty() {
-        text.push_str(&source.text);
-    } else {
-        // The parameters as used: a copy of the original would name another fiber.
-        let f = &source.params.fiber;
-        text.push_str(&format!(
-            "# [fiber] replaced by --aspect-ratio/--volume-fraction (the original's: aspect_ratio = {}, volume_fraction = {}); the rest as in the original, without its comments.\n",
-            f.aspect_ratio,
-            f.volume_fraction.map_or("unset".to_string(), |p| p.to_string())
-        ));
-        text.push_str(
-            &toml::to_string(params)
-                .map_err(|e| CaseError::Params(format!("cannot write the parameters: {e}")))?,
-        );
+        return files.params_copy(source, SLAB_FUNCTION_OBJECT, ".\n", &source.text);
     }
-    crate::fsutil::write_atomic(&copy, text.as_bytes()).map_err(io_err(&copy))?;
-    Ok(())
+    // The parameters as used: a copy of the original would name another fiber.
+    let f = &source.params.fiber;
+    let mut text = format!(
+        "# [fiber] replaced by --aspect-ratio/--volume-fraction (the original's: aspect_ratio = {}, volume_fraction = {}); the rest as in the original, without its comments.\n",
+        f.aspect_ratio,
+        f.volume_fraction.map_or("unset".to_string(), |p| p.to_string())
+    );
+    text.push_str(
+        &toml::to_string(params)
+            .map_err(|e| CaseError::Params(format!("cannot write the parameters: {e}")))?,
+    );
+    files.params_copy(source, SLAB_FUNCTION_OBJECT, ".\n", &text)
 }
 
 fn block_mesh_dict(spec: &SlabSpec) -> FoamFileWriter {
@@ -366,25 +345,12 @@ fn block_mesh_dict(spec: &SlabSpec) -> FoamFileWriter {
         );
     }
     let [nx, ny, nz] = spec.cells;
-    let body = Dict::new()
-        .comment(format!(
-            "x1 0..{l} m (flow), x2 -{w}..{w} m, x3 0..{h} m (sprue-side surface at x3 = 0).\n\
+    let about = format!(
+        "x1 0..{l} m (flow), x2 -{w}..{w} m, x3 0..{h} m (sprue-side surface at x3 = 0).\n\
              Cells {nx} x {ny} x {nz}, x1 fastest, then x2, then x3 (0/U relies on this order)."
-        ))
-        .entry("scale", 1)
-        .blank()
-        .entry("vertices", Value::list(vertices))
-        .blank()
-        .entry("blocks", Value::list([hex]))
-        .blank()
-        .entry("boundary", Value::List(boundary));
-    file(
-        "dictionary",
-        "system",
-        "blockMeshDict",
-        "Mesh: one hex block.",
-        body,
-    )
+    );
+    let body = one_block_mesh(about, vertices, hex, boundary);
+    BANNER.dictionary("system", "blockMeshDict", "Mesh: one hex block.", body)
 }
 
 fn control_dict(
@@ -394,58 +360,49 @@ fn control_dict(
     fiber: &FiberOverride,
     model: &ModelSpec,
 ) -> Result<FoamFileWriter, CaseError> {
-    let lib = spec
-        .plugin_library
-        .to_str()
-        .ok_or_else(|| {
-            CaseError::Settings(format!(
-                "plugin library path {} is not UTF-8",
-                spec.plugin_library.display()
-            ))
-        })?
-        .to_string();
-    let libs = Value::list([Value::string(lib.clone())]);
-    let r = params.fiber.aspect_ratio;
+    let lib = plugin_library(&spec.plugin_library)?;
     let from = if fiber.aspect_ratio.is_some() {
         " (--aspect-ratio)"
     } else {
         ""
     };
-    let rule = match params.fiber.equivalent {
-        Equivalent::Zhang => {
-            format!("Zhang et al. 2011 (paper eq. 17) of the geometric r = {r}{from}")
-        }
-        Equivalent::None => format!("the geometric aspect ratio r = {r}{from} as it is"),
-    };
-    let mut object = FiberOrientation::new(vec![lib], "A", *model);
-    object.projection = spec.projection;
+    let object = fiber_orientation_object(&lib, model, spec.projection, 0.0);
     let overridden = if fiber.is_empty() {
         String::new()
     } else {
         format!(
-            "\nFiber from --aspect-ratio/--volume-fraction: r = {r}, phi = {}.",
+            "\nFiber from --aspect-ratio/--volume-fraction: r = {}, phi = {}.",
+            params.fiber.aspect_ratio,
             params
                 .fiber
                 .volume_fraction
                 .map_or("unset".to_string(), |p| p.to_string())
         )
     };
-    let fo = object
-        .to_dict()
-        .before("field", Dict::new().blank())
-        .before(
-            "model",
-            Dict::new().blank().comment(format!(
-                "Model parameters from {}\n(sha256 {}, copied to {PARAMS_COPY}).{overridden}",
-                source.path.display(),
-                source.sha256()
-            )),
-        )
-        .before(
-            "aspectRatio",
-            Dict::new().comment(format!("Effective aspect ratio: {rule}")),
-        )
-        .before("projection", Dict::new().blank());
+    let fo = annotated_fiber_orientation(
+        &object,
+        &FiberOrientationNotes {
+            source,
+            model_note: &overridden,
+            aspect_rule: aspect_ratio_rule(params, from),
+            projection: None,
+            substeps: "",
+        },
+    );
+    let run = RunControl {
+        continue_from_latest: false,
+        end_time: spec.end_time(),
+        end_note: Some(format!("{} steps of {} s", spec.n_steps, spec.dt)),
+        delta_t: spec.dt,
+        delta_t_note: None,
+        write_control: "timeStep",
+        write_interval: Value::from(spec.write_every),
+        purge_write: 0,
+        write_format: "ascii",
+        write_precision: 12,
+        compress: false,
+        time_precision: 6,
+    };
     let body = Dict::new()
         .comment(
             "scalarTransportFoam never changes U (phi = flux of U); its dummy scalar T is zero.\n\
@@ -453,28 +410,13 @@ fn control_dict(
         )
         .entry("application", Value::word(SLAB_SOLVER))
         .blank()
-        .entry("libs", libs)
-        .blank()
-        .entry("startFrom", Value::word("startTime"))
-        .entry("startTime", 0)
-        .entry("stopAt", Value::word("endTime"))
-        .comment(format!("{} steps of {} s", spec.n_steps, spec.dt))
-        .entry("endTime", spec.end_time())
-        .entry("deltaT", spec.dt)
-        .blank()
-        .entry("writeControl", Value::word("timeStep"))
-        .entry("writeInterval", spec.write_every)
-        .entry("purgeWrite", 0)
-        .entry("writeFormat", Value::word("ascii"))
-        .entry("writePrecision", 12)
-        .entry("writeCompression", Value::word("off"))
-        .entry("timeFormat", Value::word("general"))
-        .entry("timePrecision", 6)
-        .entry("runTimeModifiable", Value::word("false"))
+        .entry("libs", Value::list([Value::string(lib)]))
+        .blank();
+    let body = run
+        .append_to(body)
         .blank()
         .sub("functions", Dict::new().sub(SLAB_FUNCTION_OBJECT, fo));
-    Ok(file(
-        "dictionary",
+    Ok(BANNER.dictionary(
         "system",
         "controlDict",
         &format!(
@@ -486,60 +428,24 @@ fn control_dict(
 }
 
 fn fv_schemes() -> FoamFileWriter {
-    let body = Dict::new()
-        .sub(
-            "ddtSchemes",
-            Dict::new().entry("default", Value::word("Euler")),
-        )
-        .blank()
-        .sub(
-            "gradSchemes",
-            Dict::new()
-                .comment("Also the velocity gradient the plugin uses (fvc::grad(U))")
-                .entry("default", Value::seq(["Gauss", "linear"])),
-        )
-        .blank()
-        .sub(
-            "divSchemes",
-            Dict::new()
-                .entry("default", Value::word("none"))
-                .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
-                .entry("div(phi,A)", Value::seq(["Gauss", "upwind"])),
-        )
-        .blank()
-        .sub(
-            "laplacianSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear", "corrected"])),
-        )
-        .blank()
-        .sub(
-            "interpolationSchemes",
-            Dict::new().entry("default", Value::word("linear")),
-        )
-        .blank()
-        .sub(
-            "snGradSchemes",
-            Dict::new().entry("default", Value::word("corrected")),
-        );
-    file("dictionary", "system", "fvSchemes", "Schemes.", body)
+    let div = Dict::new()
+        .entry("default", Value::word("none"))
+        .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
+        .entry("div(phi,A)", Value::seq(["Gauss", "upwind"]));
+    let body = case_files::fv_schemes(
+        None,
+        Some("Also the velocity gradient the plugin uses (fvc::grad(U))"),
+        div,
+    );
+    BANNER.dictionary("system", "fvSchemes", "Schemes.", body)
 }
 
 fn fv_solution() -> FoamFileWriter {
-    let solver = |tol: f64| {
-        Dict::new()
-            .entry("solver", Value::word("PBiCGStab"))
-            .entry("preconditioner", Value::word("DILU"))
-            .entry("tolerance", tol)
-            .entry("relTol", 0)
-    };
     let body = Dict::new()
-        .sub(
-            "solvers",
-            Dict::new().sub("T", solver(1e-12)).sub("A", solver(1e-14)),
-        )
+        .sub("solvers", scalar_transport::solvers())
         .blank()
         .sub("SIMPLE", Dict::new().entry("nNonOrthogonalCorrectors", 0));
-    file("dictionary", "system", "fvSolution", "Solvers.", body)
+    BANNER.dictionary("system", "fvSolution", "Solvers.", body)
 }
 
 fn velocity_field(spec: &SlabSpec) -> FoamFileWriter {
@@ -568,7 +474,7 @@ fn velocity_field(spec: &SlabSpec) -> FoamFileWriter {
                 .sub("top", fixed(spec.u1(spec.thickness)))
                 .sub(".*", Dict::new().entry("type", Value::word("zeroGradient"))),
         );
-    file("volVectorField", "0", "U", "Velocity (prescribed).", body)
+    BANNER.file("volVectorField", "0", "U", "Velocity (prescribed).", body)
 }
 
 fn orientation_field(spec: &SlabSpec) -> FoamFileWriter {
@@ -589,21 +495,7 @@ fn orientation_field(spec: &SlabSpec) -> FoamFileWriter {
                 )
                 .sub(".*", Dict::new().entry("type", Value::word("zeroGradient"))),
         );
-    file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
-}
-
-fn dummy_scalar() -> FoamFileWriter {
-    let body = Dict::new()
-        .comment("Dummy scalar of scalarTransportFoam: zero everywhere.")
-        .entry("dimensions", Value::dimensions([0, 0, 0, 1, 0, 0, 0]))
-        .blank()
-        .entry("internalField", Value::uniform(&[0.0]))
-        .blank()
-        .sub(
-            "boundaryField",
-            Dict::new().sub(".*", Dict::new().entry("type", Value::word("zeroGradient"))),
-        );
-    file("volScalarField", "0", "T", "Dummy scalar.", body)
+    BANNER.file("volSymmTensorField", "0", "A", "Fiber orientation.", body)
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use super::{
     MAX_STRAIN_PER_SUBSTEP, OUTER_TOLERANCE, P_RELAXATION, SOLVER, U_RELAXATION,
 };
 use crate::model::ModelSpec;
+use crate::openfoam::case_files::{self, linear_solver, RunControl};
 use crate::openfoam::dict::{Dict, FoamFileWriter, Value};
 use crate::openfoam::plugin::{FiberOrientation, PhaseThermal, ThermosetEnergy};
 
@@ -128,26 +129,27 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
             .entry("fields", Value::list(sampled))
             .entry("sets", Value::Raw(sets_text)),
     );
+    let run = RunControl {
+        continue_from_latest: true,
+        end_time,
+        end_note: None,
+        delta_t: 1e-5,
+        delta_t_note: None,
+        write_control: "adjustableRunTime",
+        write_interval: Value::from(write_interval),
+        purge_write: 0,
+        write_format: "ascii",
+        write_precision: 10,
+        compress: false,
+        time_precision: 8,
+    };
     let control = Dict::new()
         .entry("application", Value::word(SOLVER))
         .comment("The plugin, at the top level so the fvOption type is known.")
         .entry("libs", Value::list([Value::string(lib.clone())]))
-        .blank()
-        .comment("A stopped run continues from its latest written time.")
-        .entry("startFrom", Value::word("latestTime"))
-        .entry("startTime", 0)
-        .entry("stopAt", Value::word("endTime"))
-        .entry("endTime", end_time)
-        .entry("deltaT", 1e-5)
-        .entry("writeControl", Value::word("adjustableRunTime"))
-        .entry("writeInterval", write_interval)
-        .entry("purgeWrite", 0)
-        .entry("writeFormat", Value::word("ascii"))
-        .entry("writePrecision", 10)
-        .entry("writeCompression", Value::word("off"))
-        .entry("timeFormat", Value::word("general"))
-        .entry("timePrecision", 8)
-        .entry("runTimeModifiable", Value::word("false"))
+        .blank();
+    let control = run
+        .append_to(control)
         .entry("adjustTimeStep", Value::word("yes"))
         .comment(
             "Creeping flow (Re ~ 1e-3): momentum is implicit and converged by the outer\n\
@@ -182,62 +184,39 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
 /// `system/fvSchemes`.
 pub(super) fn fv_schemes(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let passive_specs = &s.passive_specs;
-    let schemes = Dict::new()
-        .sub(
-            "ddtSchemes",
-            Dict::new().entry("default", Value::word("Euler")),
-        )
-        .sub(
-            "gradSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear"])),
-        )
-        .sub(
-            "divSchemes",
-            Dict::new()
-                .entry("default", Value::word("none"))
-                .entry(
-                    "div(rhoPhi,U)",
-                    Value::seq(["Gauss", "linearUpwind", "grad(U)"]),
-                )
-                .entry("div(phi,alpha)", Value::seq(["Gauss", "vanLeer"]))
-                .entry("div(phirb,alpha)", Value::seq(["Gauss", "linear"]))
-                .entry(
-                    "div(((rho*nuEff)*dev2(T(grad(U)))))",
-                    Value::seq(["Gauss", "linear"]),
-                )
-                // The orientation: linearUpwind (second order). On the centre-gated disk
-                // against the exact streamline solution upwind's error along the flow was
-                // 2e-2 at 1.1 mm cells whatever the cells across, linearUpwind's 1.3e-3
-                // (docs/disk.md); on the standard plate (8 mm cells) the two differ by
-                // 0.045-0.10 in A at CT1/CT2 (docs/plate.md). Unbounded: projection on.
-                .comment("linearUpwind for the orientation: upwind's diffusion along the flow dominates its error")
-                .entries(
-                    std::iter::once("A".to_string())
-                        .chain(passive_specs.iter().map(|(f, _)| f.clone()))
-                        .map(|f| {
-                            let grad = format!("grad({f})");
-                            (
-                                format!("div(phi,{f})"),
-                                Value::seq(["Gauss", "linearUpwind", grad.as_str()]),
-                            )
-                        }),
-                )
-                .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
-                .entry("div(phi,cure)", Value::seq(["Gauss", "upwind"]))
-                .entry("div(tauFiber)", Value::seq(["Gauss", "linear"])),
-        )
-        .sub(
-            "laplacianSchemes",
-            Dict::new().entry("default", Value::seq(["Gauss", "linear", "corrected"])),
-        )
-        .sub(
-            "interpolationSchemes",
-            Dict::new().entry("default", Value::word("linear")),
-        )
-        .sub(
-            "snGradSchemes",
-            Dict::new().entry("default", Value::word("corrected")),
-        );
+    let div = Dict::new()
+            .entry("default", Value::word("none"))
+            .entry(
+                "div(rhoPhi,U)",
+                Value::seq(["Gauss", "linearUpwind", "grad(U)"]),
+            )
+            .entry("div(phi,alpha)", Value::seq(["Gauss", "vanLeer"]))
+            .entry("div(phirb,alpha)", Value::seq(["Gauss", "linear"]))
+            .entry(
+                "div(((rho*nuEff)*dev2(T(grad(U)))))",
+                Value::seq(["Gauss", "linear"]),
+            )
+            // The orientation: linearUpwind (second order). On the centre-gated disk
+            // against the exact streamline solution upwind's error along the flow was
+            // 2e-2 at 1.1 mm cells whatever the cells across, linearUpwind's 1.3e-3
+            // (docs/disk.md); on the standard plate (8 mm cells) the two differ by
+            // 0.045-0.10 in A at CT1/CT2 (docs/plate.md). Unbounded: projection on.
+            .comment("linearUpwind for the orientation: upwind's diffusion along the flow dominates its error")
+            .entries(
+                std::iter::once("A".to_string())
+                    .chain(passive_specs.iter().map(|(f, _)| f.clone()))
+                    .map(|f| {
+                        let grad = format!("grad({f})");
+                        (
+                            format!("div(phi,{f})"),
+                            Value::seq(["Gauss", "linearUpwind", grad.as_str()]),
+                        )
+                    }),
+            )
+            .entry("div(phi,T)", Value::seq(["Gauss", "upwind"]))
+            .entry("div(phi,cure)", Value::seq(["Gauss", "upwind"]))
+            .entry("div(tauFiber)", Value::seq(["Gauss", "linear"]));
+    let schemes = case_files::fv_schemes(None, None, div);
     write(
         dictionary("fvSchemes", "system", schemes),
         &out.join("system/fvSchemes"),
@@ -248,27 +227,6 @@ pub(super) fn fv_schemes(s: &Setup, out: &Path) -> Result<(), PlateError> {
 
 /// `system/fvSolution`.
 pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
-    let solver = |s: &str, p: &str, tol: f64| {
-        Dict::new()
-            .entry("solver", Value::word(s))
-            .entry(
-                if s == "smoothSolver" {
-                    "smoother"
-                } else {
-                    "preconditioner"
-                },
-                Value::word(p),
-            )
-            .entry("tolerance", tol)
-            .entry("relTol", 0)
-    };
-    let gamg = |tol: f64, rel: f64| {
-        Dict::new()
-            .entry("solver", Value::word("GAMG"))
-            .entry("smoother", Value::word("DIC"))
-            .entry("tolerance", tol)
-            .entry("relTol", rel)
-    };
     let solution = Dict::new()
         .sub(
             "solvers",
@@ -286,7 +244,7 @@ pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
                         .entry("tolerance", 1e-10)
                         .entry("relTol", 0),
                 )
-                .sub("pcorr.*", gamg(1e-9, 0.0))
+                .sub("pcorr.*", linear_solver("GAMG", "DIC", 1e-9, 0.0))
                 // v1912 uses the Final settings in every outer iteration when
                 // nCorrectors is 1 (pisoControl::finalInnerIter). They must be tight:
                 // MULES needs a divergence-free flux, and relTol 0.01 left local
@@ -294,18 +252,14 @@ pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
                 // up at 0.85 s (coarse, 50 cm^3/s).
                 // PCG: GAMG needs 40-150 cycles here (thin cells, 100x viscosity
                 // jump at the front) and was 3x slower per step.
-                .sub("p_rgh", gamg(1e-9, 0.01))
-                .sub("p_rghFinal", solver("PCG", "DIC", 1e-9))
+                .sub("p_rgh", linear_solver("GAMG", "DIC", 1e-9, 0.01))
+                .sub("p_rghFinal", linear_solver("PCG", "DIC", 1e-9, 0.0))
                 .sub(
                     "(U|UFinal)",
-                    Dict::new()
-                        .entry("solver", Value::word("smoothSolver"))
-                        .entry("smoother", Value::word("symGaussSeidel"))
-                        .entry("tolerance", 1e-10)
-                        .entry("relTol", 0.01),
+                    linear_solver("smoothSolver", "symGaussSeidel", 1e-10, 0.01),
                 )
-                .sub("A.*", solver("PBiCGStab", "DILU", 1e-12))
-                .sub("(T|cure)", solver("PBiCGStab", "DILU", 1e-12)),
+                .sub("A.*", linear_solver("PBiCGStab", "DILU", 1e-12, 0.0))
+                .sub("(T|cure)", linear_solver("PBiCGStab", "DILU", 1e-12, 0.0)),
         )
         .comment(
             "Viscous numbers nu dt/dx^2 of 1e3..1e5: PISO (one outer iteration) diverges,\n\
@@ -373,7 +327,7 @@ pub(super) fn fv_solution(out: &Path) -> Result<(), PlateError> {
 pub(super) fn decompose_par_dict(out: &Path) -> Result<(), PlateError> {
     // Debian's scotch/metis/kahip are stubs: the cuboid's `simple` decomposition.
     write(
-        crate::openfoam::case::decompose_par_dict(2),
+        crate::openfoam::case_files::decompose_par_dict(2),
         &out.join("system/decomposeParDict"),
     )?;
 
