@@ -400,13 +400,16 @@ fn subdomains(case: &Path) -> Option<usize> {
     (n >= 1.0 && n.fract() == 0.0).then_some(n as usize)
 }
 
-/// Runs the case in `case` (see the module documentation); `progress` is told about
-/// each tool and each solver time step.
-pub fn run_case(
-    case: &Path,
-    opts: &RunOptions,
-    mut progress: impl FnMut(Progress),
-) -> Result<RunSummary, RunError> {
+/// The solver a case names in its controlDict, the executable that runs it, and the
+/// case's end time.
+struct Solver {
+    name: String,
+    executable: String,
+    end_time: f64,
+}
+
+/// Checks that `case` is a case and OpenFOAM is usable, and finds its solver.
+fn find_solver(case: &Path, opts: &RunOptions) -> Result<Solver, RunError> {
     let control = case.join("system").join("controlDict");
     if !control.is_file() {
         return Err(RunError::NotACase(case.to_path_buf()));
@@ -419,7 +422,7 @@ pub fn run_case(
     }
     check_openfoam()?;
     let parsed = read_dict(&control)?;
-    let solver = parsed
+    let name = parsed
         .body
         .get_word("application")
         .ok_or_else(|| RunError::Invalid {
@@ -427,185 +430,251 @@ pub fn run_case(
             msg: "no 'application' entry (the solver)".into(),
         })?
         .to_string();
-    let executable = solver_executable(&solver)?;
-    if executable == solver && !on_path(&solver) {
+    let executable = solver_executable(&name)?;
+    if executable == name && !on_path(&name) {
         return Err(RunError::ApplicationMissing {
-            control: control.clone(),
-            app: solver,
+            control,
+            app: name,
             wm: wm_project_dir(),
         });
     }
     let end_time = control_number(case, "endTime")?;
-    let record_path = case.join(super::run_record::RUN_RECORD);
-    let interrupted = |tool: &str, time: Option<f64>| -> RunError {
-        let msg = format!(
-            "interrupted {}during {tool} (endTime {end_time} s)",
+    Ok(Solver {
+        name,
+        executable,
+        end_time,
+    })
+}
+
+/// The run record of one run of `case` ([`super::run_record`]), kept up to date as the
+/// run goes.
+struct Recorder<'a> {
+    case: &'a Path,
+    path: PathBuf,
+    record: RunRecord,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(case: &'a Path, solver: &Solver, np: usize) -> Self {
+        Recorder {
+            case,
+            path: case.join(super::run_record::RUN_RECORD),
+            record: RunRecord {
+                status: RunStatus::Running,
+                solver: solver.name.clone(),
+                np,
+                end_time: solver.end_time,
+                last_time: None,
+                message: None,
+            },
+        }
+    }
+
+    fn write(&self) -> Result<(), RunError> {
+        self.record.write(self.case).map_err(io_err(&self.path))
+    }
+
+    /// Records that the run was interrupted during `tool` (at solver time `time`) and
+    /// returns the error that says so.
+    fn interrupted(&mut self, tool: &str, time: Option<f64>) -> RunError {
+        let end = self.record.end_time;
+        self.record.status = RunStatus::Interrupted;
+        self.record.last_time = time;
+        self.record.message = Some(format!(
+            "interrupted {}during {tool} (endTime {end} s)",
             time.map(|t| format!("at t = {t} s ")).unwrap_or_default()
-        );
-        let rec = RunRecord {
-            status: RunStatus::Interrupted,
-            solver: solver.clone(),
-            np: opts.np,
-            end_time,
-            last_time: time,
-            message: Some(msg),
-        };
-        if let Err(e) = rec.write(case) {
+        ));
+        if let Err(e) = self.record.write(self.case) {
             return RunError::Io {
-                path: record_path.clone(),
+                path: self.path.clone(),
                 source: e,
             };
         }
         RunError::Interrupted {
             tool: tool.to_string(),
             time,
-            end: end_time,
-            record: record_path.clone(),
+            end,
+            record: self.path.clone(),
         }
-    };
-    let fiber_objects = read_fiber_objects(case)?;
-    let removed = if opts.clean { clean(case)? } else { 0 };
-    let mut logs = Vec::new();
-
-    let mut simple = |tool: &str, args: &[&str], log_name: &str| -> Result<(), RunError> {
-        progress(Progress::Tool(tool.to_string()));
-        let log = case.join(format!("log.{log_name}"));
-        let mut cmd = openfoam_command(tool);
-        cmd.args(args);
-        let r = run_logged(cmd, tool, case, &log, |_| {});
-        if interrupt_requested() {
-            return Err(interrupted(tool, None));
-        }
-        r?;
-        logs.push(log);
-        Ok(())
-    };
-    simple("blockMesh", &[], "blockMesh")?;
-    simple(
-        "postProcess",
-        &["-func", "writeCellCentres", "-time", "0"],
-        "writeCellCentres",
-    )?;
-    if opts.np > 1 {
-        if subdomains(case) != Some(opts.np) {
-            let p = case.join("system").join("decomposeParDict");
-            super::case::decompose_par_dict(opts.np).write(&p)?;
-        }
-        simple("decomposePar", &["-force"], "decomposePar")?;
     }
 
-    // The solver, with progress from its "Time = " lines.
-    progress(Progress::Tool(solver.clone()));
-    let log = case.join(format!("log.{solver}"));
-    let cmd = if opts.np > 1 {
-        let mut c = openfoam_command("mpirun");
-        c.arg("-np").arg(opts.np.to_string());
-        let cores = std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1);
-        if opts.np > cores {
-            c.arg("--oversubscribe");
+    /// Records that the solver failed with `error` (at solver time `time`).
+    fn failed(&mut self, time: Option<f64>, error: &RunError) -> Result<(), RunError> {
+        self.record.status = RunStatus::Failed;
+        self.record.last_time = time;
+        self.record.message = Some(crate::limits::quote(&format!(
+            "{} failed{}: {}",
+            self.record.solver,
+            time.map(|t| format!(" at t = {t} s")).unwrap_or_default(),
+            error.to_string().lines().next().unwrap_or("")
+        )));
+        self.write()
+    }
+}
+
+/// Runs a tool other than the solver in `case` with its output in `log.<log_name>`,
+/// appended to `logs`.
+fn run_tool(
+    case: &Path,
+    recorder: &mut Recorder<'_>,
+    logs: &mut Vec<PathBuf>,
+    tool: &str,
+    args: &[&str],
+    log_name: &str,
+) -> Result<(), RunError> {
+    let log = case.join(format!("log.{log_name}"));
+    let mut cmd = openfoam_command(tool);
+    cmd.args(args);
+    let r = run_logged(cmd, tool, case, &log, |_| {});
+    if interrupt_requested() {
+        return Err(recorder.interrupted(tool, recorder.record.last_time));
+    }
+    r?;
+    logs.push(log);
+    Ok(())
+}
+
+/// What the solver's log said as it ran: its time steps, `ExecutionTime` lines, and how
+/// often each `fiberOrientation` object executed.
+struct SolverLog {
+    steps: usize,
+    last_time: Option<f64>,
+    exec_times: Vec<f64>,
+    executions: Vec<usize>,
+    /// The line each fiberOrientation object prints when it executes.
+    prefixes: Vec<String>,
+}
+
+impl SolverLog {
+    fn new(fiber_objects: &[FiberObject]) -> Self {
+        SolverLog {
+            steps: 0,
+            last_time: None,
+            exec_times: Vec::new(),
+            executions: vec![0; fiber_objects.len()],
+            prefixes: fiber_objects
+                .iter()
+                .map(|fo| format!("fiberOrientation {} execute:", fo.name))
+                .collect(),
         }
-        c.arg(&executable).arg("-parallel");
-        c
-    } else {
-        openfoam_command(&executable)
-    };
-    let mut steps = 0usize;
-    let mut exec_times = Vec::new();
-    let mut executions = vec![0usize; fiber_objects.len()];
-    let prefixes: Vec<String> = fiber_objects
-        .iter()
-        .map(|fo| format!("fiberOrientation {} execute:", fo.name))
-        .collect();
-    let start = Instant::now();
-    let mut record = RunRecord {
-        status: RunStatus::Running,
-        solver: solver.clone(),
-        np: opts.np,
-        end_time,
-        last_time: None,
-        message: None,
-    };
-    record.write(case).map_err(io_err(&record_path))?;
-    let mut last_time: Option<f64> = None;
-    let tool_name = if opts.np > 1 {
-        format!("mpirun -np {} {solver} -parallel", opts.np)
-    } else {
-        solver.clone()
-    };
-    let solved = run_logged(cmd, &tool_name, case, &log, |line| {
+    }
+
+    /// Takes in one line of the log; the new time when the line starts a time step.
+    fn observe(&mut self, line: &str) -> Option<f64> {
         if let Some(t) = line
             .strip_prefix("Time = ")
             .and_then(|s| s.trim().parse::<f64>().ok())
         {
-            steps += 1;
-            last_time = Some(t);
-            progress(Progress::Time { t, end: end_time });
-        } else if let Some(rest) = line.strip_prefix("ExecutionTime = ") {
+            self.steps += 1;
+            self.last_time = Some(t);
+            return Some(t);
+        }
+        if let Some(rest) = line.strip_prefix("ExecutionTime = ") {
             if let Some(x) = rest
                 .split_whitespace()
                 .next()
                 .and_then(|s| s.parse::<f64>().ok())
             {
-                exec_times.push(x);
+                self.exec_times.push(x);
             }
-        } else {
-            for (k, p) in prefixes.iter().enumerate() {
-                if line.starts_with(p.as_str()) {
-                    executions[k] += 1;
-                }
+        } else if let Some(k) = self
+            .prefixes
+            .iter()
+            .position(|p| line.starts_with(p.as_str()))
+        {
+            self.executions[k] += 1;
+        }
+        None
+    }
+
+    /// CPU time per step ([`RunSummary::cpu_per_step`]). Step k's ExecutionTime line
+    /// follows its runTime.write(); the function objects of step k run in the time loop's
+    /// runTime.run() before step k + 1, so the difference of consecutive lines is one step
+    /// with one execution of each function object.
+    fn cpu_per_step(&self) -> Option<f64> {
+        let e = &self.exec_times;
+        match e.len() {
+            0 | 1 => None,
+            2 => Some(e[1] - e[0]),
+            n => Some((e[n - 2] - e[0]) / (n - 2) as f64),
+        }
+    }
+
+    /// Fails unless every fiberOrientation object executed at every step.
+    fn check_function_objects(
+        &self,
+        fiber_objects: &[FiberObject],
+        log: &Path,
+    ) -> Result<(), RunError> {
+        for (fo, &n) in fiber_objects.iter().zip(&self.executions) {
+            if n != self.steps || self.steps == 0 {
+                return Err(RunError::FunctionObjectNotRun {
+                    log: log.to_path_buf(),
+                    name: fo.name.clone(),
+                    expected: self.steps,
+                    found: n,
+                });
             }
+        }
+        Ok(())
+    }
+}
+
+/// The solver's command: serial, or `mpirun -np N ... -parallel` (oversubscribed when N
+/// exceeds the cores).
+fn solver_command(solver: &Solver, np: usize) -> (Command, String) {
+    if np == 1 {
+        return (openfoam_command(&solver.executable), solver.name.clone());
+    }
+    let mut c = openfoam_command("mpirun");
+    c.arg("-np").arg(np.to_string());
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    if np > cores {
+        c.arg("--oversubscribe");
+    }
+    c.arg(&solver.executable).arg("-parallel");
+    (c, format!("mpirun -np {np} {} -parallel", solver.name))
+}
+
+/// Runs the solver with progress from its "Time = " lines; its log is `log.<solver>`.
+fn run_solver(
+    case: &Path,
+    solver: &Solver,
+    np: usize,
+    fiber_objects: &[FiberObject],
+    recorder: &mut Recorder<'_>,
+    progress: &mut impl FnMut(Progress),
+) -> Result<(SolverLog, PathBuf, Duration), RunError> {
+    progress(Progress::Tool(solver.name.clone()));
+    let log = case.join(format!("log.{}", solver.name));
+    let (cmd, tool_name) = solver_command(solver, np);
+    let mut seen = SolverLog::new(fiber_objects);
+    let start = Instant::now();
+    recorder.write()?;
+    let end = solver.end_time;
+    let solved = run_logged(cmd, &tool_name, case, &log, |line| {
+        if let Some(t) = seen.observe(line) {
+            progress(Progress::Time { t, end });
         }
     });
     let solver_wall = start.elapsed();
     if interrupt_requested() {
-        return Err(interrupted(&solver, last_time));
+        return Err(recorder.interrupted(&solver.name, seen.last_time));
     }
-    record.last_time = last_time;
+    recorder.record.last_time = seen.last_time;
     // A library that did not load explains a failure too (e.g. an unknown fvOption type).
-    let checked = check_log(&log).and(solved);
-    if let Err(e) = checked {
-        record.status = RunStatus::Failed;
-        record.message = Some(crate::limits::quote(&format!(
-            "{solver} failed{}: {}",
-            last_time
-                .map(|t| format!(" at t = {t} s"))
-                .unwrap_or_default(),
-            e.to_string().lines().next().unwrap_or("")
-        )));
-        record.write(case).map_err(io_err(&record_path))?;
+    if let Err(e) = check_log(&log).and(solved) {
+        recorder.failed(seen.last_time, &e)?;
         return Err(e);
     }
-    logs.push(log.clone());
+    Ok((seen, log, solver_wall))
+}
 
-    if opts.np > 1 {
-        progress(Progress::Tool("reconstructPar".into()));
-        let rlog = case.join("log.reconstructPar");
-        let r = run_logged(
-            openfoam_command("reconstructPar"),
-            "reconstructPar",
-            case,
-            &rlog,
-            |_| {},
-        );
-        if interrupt_requested() {
-            return Err(interrupted("reconstructPar", last_time));
-        }
-        r?;
-        logs.push(rlog);
-    }
-
-    for (fo, &n) in fiber_objects.iter().zip(&executions) {
-        if n != steps || steps == 0 {
-            return Err(RunError::FunctionObjectNotRun {
-                log: log.clone(),
-                name: fo.name.clone(),
-                expected: steps,
-                found: n,
-            });
-        }
-    }
+/// The time directories after 0, each checked to hold every fiberOrientation object's
+/// field.
+fn written_times(case: &Path, fiber_objects: &[FiberObject]) -> Result<Vec<String>, RunError> {
     let mut write_times = Vec::new();
     for (t, dir) in time_dirs(case)? {
         if t <= 0.0 {
@@ -615,7 +684,7 @@ pub fn run_case(
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        for fo in &fiber_objects {
+        for fo in fiber_objects {
             let f = dir.join(&fo.field);
             let gz = dir.join(format!("{}.gz", fo.field));
             if !(f.is_file() || gz.is_file()) {
@@ -635,24 +704,71 @@ pub fn run_case(
             time: "any time (no time directory after 0)".into(),
         });
     }
-    // Step k's ExecutionTime line follows its runTime.write(); the function objects of
-    // step k run in the time loop's runTime.run() before step k + 1, so the difference of
-    // consecutive lines is one step with one execution of each function object.
-    record.status = RunStatus::Finished;
-    record.write(case).map_err(io_err(&record_path))?;
-    let cpu_per_step = match exec_times.len() {
-        0 | 1 => None,
-        2 => Some(exec_times[1] - exec_times[0]),
-        n => Some((exec_times[n - 2] - exec_times[0]) / (n - 2) as f64),
+    Ok(write_times)
+}
+
+/// Runs the case in `case` (see the module documentation); `progress` is told about
+/// each tool and each solver time step.
+pub fn run_case(
+    case: &Path,
+    opts: &RunOptions,
+    mut progress: impl FnMut(Progress),
+) -> Result<RunSummary, RunError> {
+    let solver = find_solver(case, opts)?;
+    let fiber_objects = read_fiber_objects(case)?;
+    let removed = if opts.clean { clean(case)? } else { 0 };
+    let mut recorder = Recorder::new(case, &solver, opts.np);
+    let mut logs = Vec::new();
+    let mut tool = |recorder: &mut Recorder<'_>, tool: &str, args: &[&str], log_name: &str| {
+        progress(Progress::Tool(tool.to_string()));
+        run_tool(case, recorder, &mut logs, tool, args, log_name)
     };
+    tool(&mut recorder, "blockMesh", &[], "blockMesh")?;
+    tool(
+        &mut recorder,
+        "postProcess",
+        &["-func", "writeCellCentres", "-time", "0"],
+        "writeCellCentres",
+    )?;
+    if opts.np > 1 {
+        if subdomains(case) != Some(opts.np) {
+            let p = case.join("system").join("decomposeParDict");
+            super::case_files::decompose_par_dict(opts.np).write(&p)?;
+        }
+        tool(&mut recorder, "decomposePar", &["-force"], "decomposePar")?;
+    }
+    let (seen, log, solver_wall) = run_solver(
+        case,
+        &solver,
+        opts.np,
+        &fiber_objects,
+        &mut recorder,
+        &mut progress,
+    )?;
+    logs.push(log.clone());
+    if opts.np > 1 {
+        progress(Progress::Tool("reconstructPar".into()));
+        run_tool(
+            case,
+            &mut recorder,
+            &mut logs,
+            "reconstructPar",
+            &[],
+            "reconstructPar",
+        )?;
+    }
+    seen.check_function_objects(&fiber_objects, &log)?;
+    let write_times = written_times(case, &fiber_objects)?;
+    recorder.record.status = RunStatus::Finished;
+    recorder.write()?;
     Ok(RunSummary {
-        solver,
+        solver: solver.name,
         np: opts.np,
-        steps,
+        steps: seen.steps,
         solver_wall,
-        cpu_per_step,
-        execution_time: exec_times.last().copied(),
-        function_objects: fiber_objects.into_iter().zip(executions).collect(),
+        cpu_per_step: seen.cpu_per_step(),
+        execution_time: seen.exec_times.last().copied(),
+        function_objects: fiber_objects.into_iter().zip(seen.executions).collect(),
         write_times,
         removed,
         logs,
