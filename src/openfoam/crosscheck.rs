@@ -276,38 +276,45 @@ fn dir_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Runs the cross-check on `case`. `object` picks a function object by name (default: the
-/// first `fiberOrientation` in controlDict).
-pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, CrosscheckError> {
-    let control = case.join("system").join("controlDict");
-    let objects = read_fiber_objects(case)?;
+/// The function object named `object`, else the first `fiberOrientation` in controlDict.
+fn pick_object(
+    control: &Path,
+    objects: &[FiberObject],
+    object: Option<&str>,
+) -> Result<FiberObject, CrosscheckError> {
     let fo = match object {
         Some(n) => objects.iter().find(|o| o.name == n).ok_or_else(|| {
             case_err(
-                &control,
+                control,
                 format!("no fiberOrientation function object '{n}'"),
             )
         })?,
-        None => objects.first().ok_or_else(|| {
-            case_err(&control, "no fiberOrientation function object in functions")
-        })?,
-    }
-    .clone();
-    let spec = fo.model_spec(&control)?;
-    let cd = read_dict(&control)?;
+        None => objects
+            .first()
+            .ok_or_else(|| case_err(control, "no fiberOrientation function object in functions"))?,
+    };
+    Ok(fo.clone())
+}
+
+/// controlDict's `deltaT`; an error unless it is positive and fixed.
+fn fixed_time_step(control: &Path) -> Result<f64, CrosscheckError> {
+    let cd = read_dict(control)?;
     let dt = cd
         .body
         .get_f64("deltaT")
         .filter(|d| d.is_finite() && *d > 0.0)
-        .ok_or_else(|| case_err(&control, "no positive 'deltaT'"))?;
+        .ok_or_else(|| case_err(control, "no positive 'deltaT'"))?;
     if switch(&cd.body, "adjustTimeStep") == Some(true) {
         return Err(case_err(
-            &control,
+            control,
             "adjustTimeStep is on: the cross-check needs a fixed deltaT",
         ));
     }
+    Ok(dt)
+}
 
-    // Geometry and flow.
+/// The cell centres `0/C` (one per cell of the mesh).
+fn cell_centres(case: &Path) -> Result<Vec<[f64; 3]>, CrosscheckError> {
     let c_path = case.join("0").join("C");
     if !(c_path.is_file() || case.join("0").join("C.gz").is_file()) {
         return Err(case_err(
@@ -326,9 +333,15 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
             ),
         ));
     }
+    Ok(centres)
+}
+
+/// The cell nearest the centre of the cells' bounding box (ties, with an even number of
+/// cells along an axis, go to the lowest index).
+fn centre_cell(centres: &[[f64; 3]]) -> usize {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for c in &centres {
+    for c in centres {
         for d in 0..3 {
             lo[d] = lo[d].min(c[d]);
             hi[d] = hi[d].max(c[d]);
@@ -336,24 +349,18 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
     }
     let mid: [f64; 3] = std::array::from_fn(|d| 0.5 * (lo[d] + hi[d]));
     let dist2 = |c: &[f64; 3]| (0..3).map(|d| (c[d] - mid[d]).powi(2)).sum::<f64>();
-    let mut centre_cell = 0;
+    let mut best = 0;
     for (i, c) in centres.iter().enumerate() {
-        // Ties (an even number of cells along an axis) go to the lowest index.
-        if dist2(c) < dist2(&centres[centre_cell]) * (1.0 - 1e-9) {
-            centre_cell = i;
+        if dist2(c) < dist2(&centres[best]) * (1.0 - 1e-9) {
+            best = i;
         }
     }
-    let u0 = read_vector_field(&case.join("0").join("U"))?;
-    let u0 = if u0.len() == 1 && n_cells > 1 {
-        vec![u0[0]; n_cells]
-    } else {
-        u0
-    };
-    let (l, flow_residual) = fit_velocity_gradient(&centres, &u0)
-        .ok_or_else(|| case_err(&case.join("0/U"), "cannot fit a velocity gradient to 0/U"))?;
-    let flow = VelocityGradient::new(l);
+    best
+}
 
-    // Time directories: serial, else those of processor0 (read reconstructed).
+/// The case's time directories (time, name): serial, else those of processor0 (read
+/// reconstructed); whether they are decomposed. An error without 0 or without results.
+fn result_times(case: &Path) -> Result<(Vec<(f64, String)>, bool), CrosscheckError> {
     let mut dirs: Vec<(f64, String)> = time_dirs(case)?
         .into_iter()
         .map(|(t, p)| (t, dir_name(&p)))
@@ -384,13 +391,32 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
             ),
         ));
     }
-    let mut times = Vec::new();
-    let mut steps = Vec::new();
-    let mut openfoam = Vec::new();
-    let mut cell_min = Vec::new();
-    let mut cell_max = Vec::new();
-    let mut spread = [0.0f64; 6];
-    for (t, name) in &dirs {
+    Ok((dirs, decomposed))
+}
+
+/// OpenFOAM's orientation at every written time: at the centre cell, and the cellwise
+/// minimum, maximum and largest deviation from the centre cell.
+#[derive(Default)]
+struct History {
+    times: Vec<f64>,
+    steps: Vec<u64>,
+    centre: Vec<SymTensor>,
+    cell_min: Vec<SymTensor>,
+    cell_max: Vec<SymTensor>,
+    spread: [f64; 6],
+}
+
+/// Reads `field` at every time of `dirs` (each a whole number of steps of `dt`).
+fn read_history(
+    case: &Path,
+    dirs: &[(f64, String)],
+    dt: f64,
+    field: &str,
+    n_cells: usize,
+    centre: usize,
+) -> Result<History, CrosscheckError> {
+    let mut h = History::default();
+    for (t, name) in dirs {
         let n = (t / dt).round();
         if (t - n * dt).abs() > 1e-3 * dt {
             return Err(case_err(
@@ -398,15 +424,15 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
                 format!("time {t} is not a whole number of steps of deltaT = {dt}"),
             ));
         }
-        let field = read_case_field(case, name, &fo.field)?;
-        let rows = field.rows::<6>(Some(n_cells))?;
+        let values = read_case_field(case, name, field)?;
+        let rows = values.rows::<6>(Some(n_cells))?;
         if rows.len() != n_cells {
             return Err(case_err(
-                &field.source,
+                &values.source,
                 format!("{} values for {n_cells} cells", rows.len()),
             ));
         }
-        let c = SymTensor(rows[centre_cell]);
+        let c = SymTensor(rows[centre]);
         let mut mn = [f64::INFINITY; 6];
         let mut mx = [f64::NEG_INFINITY; 6];
         for r in &rows {
@@ -414,45 +440,38 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
                 mn[k] = mn[k].min(r[k]);
                 mx[k] = mx[k].max(r[k]);
                 let d = (r[k] - c.0[k]).abs();
-                if d > spread[k] || d.is_nan() {
-                    spread[k] = d;
+                if d > h.spread[k] || d.is_nan() {
+                    h.spread[k] = d;
                 }
             }
         }
-        times.push(*t);
-        steps.push(n as u64);
-        openfoam.push(c);
-        cell_min.push(SymTensor(mn));
-        cell_max.push(SymTensor(mx));
+        h.times.push(*t);
+        h.steps.push(n as u64);
+        h.centre.push(c);
+        h.cell_min.push(SymTensor(mn));
+        h.cell_max.push(SymTensor(mx));
     }
-    let flow_change = dirs
-        .last()
-        .filter(|_| !decomposed)
-        .and_then(|(_, name)| read_vector_field(&case.join(name).join("U")).ok())
-        .filter(|u| u.len() == n_cells)
-        .and_then(|u| fit_velocity_gradient(&centres, &u))
-        .map(|(l1, _)| (l1 - l).abs().max());
+    Ok(h)
+}
 
-    // foamfit's integrations, on the step grid n dt (as fixed_step marches).
-    let a0 = openfoam[0];
-    let problem = OrientationProblem::new(spec, ClosureKind::Ibof5, flow, a0)?;
+/// foamfit's explicit Euler as the plugin steps (projection as the function object's; no
+/// physical-set checks without it, as the plugin has none) and the dopri5 reference, on
+/// the step grid n dt (as fixed_step marches).
+fn rust_solutions(
+    problem: &OrientationProblem,
+    steps: &[u64],
+    dt: f64,
+    projection: bool,
+) -> Result<(Trajectory, Trajectory), CrosscheckError> {
     let grid: Vec<f64> = steps.iter().map(|&n| n as f64 * dt).collect();
     let defaults = IntegratorOptions::default();
+    let unchecked = |tol: f64| if projection { tol } else { f64::INFINITY };
     let euler = IntegratorOptions {
         scheme: Scheme::Euler,
         dt,
-        project: fo.projection,
-        // Without projection the plugin lets A leave the physical set: so does this.
-        eigen_tol: if fo.projection {
-            defaults.eigen_tol
-        } else {
-            f64::INFINITY
-        },
-        trace_tol: if fo.projection {
-            defaults.trace_tol
-        } else {
-            f64::INFINITY
-        },
+        project: projection,
+        eigen_tol: unchecked(defaults.eigen_tol),
+        trace_tol: unchecked(defaults.trace_tol),
         ..defaults
     };
     let rust = problem.solve(&grid, &euler)?;
@@ -466,6 +485,44 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
             ..defaults
         },
     )?;
+    Ok((rust, reference))
+}
+
+/// Runs the cross-check on `case`. `object` picks a function object by name (default: the
+/// first `fiberOrientation` in controlDict).
+pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, CrosscheckError> {
+    let control = case.join("system").join("controlDict");
+    let fo = pick_object(&control, &read_fiber_objects(case)?, object)?;
+    let spec = fo.model_spec(&control)?;
+    let dt = fixed_time_step(&control)?;
+
+    // Geometry and flow.
+    let centres = cell_centres(case)?;
+    let n_cells = centres.len();
+    let centre = centre_cell(&centres);
+    let u0 = read_vector_field(&case.join("0").join("U"))?;
+    let u0 = if u0.len() == 1 && n_cells > 1 {
+        vec![u0[0]; n_cells]
+    } else {
+        u0
+    };
+    let (l, flow_residual) = fit_velocity_gradient(&centres, &u0)
+        .ok_or_else(|| case_err(&case.join("0/U"), "cannot fit a velocity gradient to 0/U"))?;
+    let flow = VelocityGradient::new(l);
+
+    let (dirs, decomposed) = result_times(case)?;
+    let history = read_history(case, &dirs, dt, &fo.field, n_cells, centre)?;
+    let flow_change = dirs
+        .last()
+        .filter(|_| !decomposed)
+        .and_then(|(_, name)| read_vector_field(&case.join(name).join("U")).ok())
+        .filter(|u| u.len() == n_cells)
+        .and_then(|u| fit_velocity_gradient(&centres, &u))
+        .map(|(l1, _)| (l1 - l).abs().max());
+
+    let a0 = history.centre[0];
+    let problem = OrientationProblem::new(spec, ClosureKind::Ibof5, flow, a0)?;
+    let (rust, reference) = rust_solutions(&problem, &history.steps, dt, fo.projection)?;
     let params = compare_params(case, &spec);
     Ok(Crosscheck {
         case: case.to_path_buf(),
@@ -477,14 +534,14 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
         flow_change,
         a0,
         n_cells,
-        centre_cell,
-        centre: centres[centre_cell],
-        times,
-        steps,
-        openfoam,
-        cell_min,
-        cell_max,
-        spread,
+        centre_cell: centre,
+        centre: centres[centre],
+        times: history.times,
+        steps: history.steps,
+        openfoam: history.centre,
+        cell_min: history.cell_min,
+        cell_max: history.cell_max,
+        spread: history.spread,
         rust,
         reference,
         params,
