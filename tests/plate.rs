@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::in_ci;
+use common::{openfoam_dir, openfoam_ready, plugin_library};
 use foamfit::openfoam::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution,
     Scene, Symmetry,
@@ -13,28 +13,10 @@ use foamfit::openfoam::plate::{
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn have_openfoam() -> bool {
-    let ok = Path::new("/usr/bin/blockMesh").is_file() && Path::new("/usr/share/openfoam").is_dir();
-    if !ok {
-        assert!(
-            !in_ci(),
-            "CI=true but OpenFOAM (blockMesh, /usr/share/openfoam) is missing"
-        );
-        eprintln!("skipped: OpenFOAM not installed");
-    }
-    ok
-}
-
-fn plugin() -> Option<PathBuf> {
-    let p = find_plugin();
-    if p.is_none() {
-        assert!(
-            !in_ci(),
-            "CI=true but the plugin library is missing (scripts/build-plugin.sh)"
-        );
-        eprintln!("skipped: plugin not built");
-    }
-    p
+/// The plugin library when the OpenFOAM test `test` can run: skipped with a message when
+/// OpenFOAM or the plugin is missing, a failure in CI (the rule of `common::openfoam_ready`).
+fn plugin_for(test: &str) -> Option<PathBuf> {
+    openfoam_ready("OpenFOAM plate", test).then(plugin_library)
 }
 
 fn foam(case: &Path, args: &[&str]) -> String {
@@ -42,7 +24,7 @@ fn foam(case: &Path, args: &[&str]) -> String {
         .args(&args[1..])
         .arg("-case")
         .arg(case)
-        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .env("WM_PROJECT_DIR", openfoam_dir())
         .output()
         .expect("run OpenFOAM tool");
     let text = String::from_utf8_lossy(&out.stdout).into_owned();
@@ -81,11 +63,10 @@ fn case(res: Resolution, fill_fraction: f64, plugin: Option<PathBuf>) -> PlateCa
 
 #[test]
 fn coarse_mesh_passes_checkmesh() {
-    if !have_openfoam() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
-    let Some(lib) = plugin() else { return };
+    let Some(lib) = plugin_for("coarse_mesh_passes_checkmesh") else {
+        return;
+    };
     let rec =
         write_plate_case(&case(Resolution::Coarse, 1.0, Some(lib)), dir.path(), false).unwrap();
     let bm = foam(dir.path(), &["blockMesh"]);
@@ -105,11 +86,10 @@ fn coarse_mesh_passes_checkmesh() {
 /// melt fraction rely on it), and checkMesh accepts the mesh.
 #[test]
 fn graded_thickness_mesh_matches_openfoams_cell_centres() {
-    if !have_openfoam() {
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
-    let Some(lib) = plugin() else { return };
+    let Some(lib) = plugin_for("graded_thickness_mesh_matches_openfoams_cell_centres") else {
+        return;
+    };
     let mut c = case(Resolution::Coarse, 1.0, Some(lib));
     c.mesh.n_thickness = 7;
     c.mesh.thickness_grading = 3.0;
@@ -185,10 +165,9 @@ fn write_coarse_case_to_env_dir() {
 fn quick_plate_fills_and_stays_physical() {
     use foamfit::openfoam::plate::sanity;
     use foamfit::openfoam::run::{run_case, RunOptions};
-    if !have_openfoam() {
+    let Some(lib) = plugin_for("quick_plate_fills_and_stays_physical") else {
         return;
-    }
-    let Some(lib) = plugin() else { return };
+    };
     let dir = tempfile::tempdir().unwrap();
     let c = case(Resolution::Quick, 1.0, Some(lib));
     let th = c.thermal.expect("thermal case");
@@ -249,7 +228,7 @@ fn foam_entry(file: &Path, entry: &str) -> Option<String> {
     let out = Command::new("foamDictionary")
         .args(["-entry", entry, "-value"])
         .arg(file)
-        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .env("WM_PROJECT_DIR", openfoam_dir())
         .output()
         .expect("run foamDictionary");
     out.status
@@ -270,10 +249,9 @@ const FOAM_DIGITS: f64 = 1e-5;
 /// the dictionaries they promise, as OpenFOAM's foamDictionary reads them.
 #[test]
 fn physics_switches_write_matching_dictionaries() {
-    if !have_openfoam() {
+    let Some(lib) = plugin_for("physics_switches_write_matching_dictionaries") else {
         return;
-    }
-    let Some(lib) = plugin() else { return };
+    };
     for (anisotropic, thermal) in [(true, true), (false, true), (true, false), (false, false)] {
         let what = format!("anisotropic {anisotropic}, thermal {thermal}");
         let dir = tempfile::tempdir().unwrap();
@@ -352,12 +330,11 @@ fn physics_switches_write_matching_dictionaries() {
 /// viscosity (the consistent and Dinh-Armstrong forms are stiffer along the fibers).
 #[test]
 fn viscosity_form_reaches_the_fv_option() {
-    if !have_openfoam() {
-        return;
-    }
     use foamfit::material::ViscosityForm;
     use foamfit::openfoam::plugin::implicit_viscosity;
-    let Some(lib) = plugin() else { return };
+    let Some(lib) = plugin_for("viscosity_form_reaches_the_fv_option") else {
+        return;
+    };
     let mut factors = Vec::new();
     for form in ViscosityForm::ALL {
         let dir = tempfile::tempdir().unwrap();

@@ -23,29 +23,34 @@
 
 mod common;
 
-use common::{openfoam_dir, openfoam_ready, plugin_dir};
+use common::{openfoam_ready, plugin_dir};
 use foamfit::material::ViscosityForm;
+use foamfit::openfoam::dict::{Dict, FoamFileWriter};
+use foamfit::openfoam::run::{openfoam_command, solver_executable};
 use foamfit::openfoam::{read_scalar_field, read_tensor_field, read_vector_field};
 use foamfit::thermoset::{CastroMacosko, KamalSourour};
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 // ---------------------------------------------------------------------------------------
 // Case writing and running
 
-fn header(class: &str, object: &str) -> String {
-    format!(
-        "FoamFile\n{{\n    version 2.0;\n    format ascii;\n    class {class};\n    \
-         object {object};\n}}\n"
-    )
-}
-
+/// Writes `body` (dictionary text) as the OpenFOAM file `rel` of `dir`, with the header
+/// and layout of foamfit's own writer (`FoamFileWriter`, as the case writers use it).
 fn write(dir: &Path, rel: &str, class: &str, body: &str) {
+    let rel = Path::new(rel);
+    let object = rel.file_name().unwrap().to_str().unwrap();
+    let mut file = FoamFileWriter::new(class, object).body(Dict::new().raw(body.trim_end()));
+    if let Some(location) = rel
+        .parent()
+        .and_then(Path::to_str)
+        .filter(|l| !l.is_empty())
+    {
+        file = file.location(location);
+    }
     let path = dir.join(rel);
     fs::create_dir_all(path.parent().unwrap()).unwrap();
-    let object = Path::new(rel).file_name().unwrap().to_str().unwrap();
-    fs::write(&path, format!("{}{body}", header(class, object))).unwrap();
+    file.write(&path).unwrap();
 }
 
 /// A volScalarField file with the given cell values (or one uniform value) and the
@@ -94,32 +99,22 @@ fn run(dir: &Path, app: &str, args: &[&str]) -> String {
 /// Runs an OpenFOAM application in `dir`: whether it succeeded, and its log (also
 /// written to `log.<app>`).
 fn launch(dir: &Path, app: &str, args: &[&str], envs: &[(&str, &str)]) -> (bool, String) {
-    let exe = if app == "interFoam" {
-        // The stock v1912 interFoam rebuilt by scripts/build-plugin.sh (why:
-        // of-plugin/stock-solvers.mk); Debian's own otherwise.
-        let own = plugin_dir().join("bin/interFoam");
-        if own.is_file() {
-            own
-        } else {
-            PathBuf::from(app)
-        }
-    } else {
-        PathBuf::from(app)
-    };
+    // The solver foamfit itself would start (the rebuilt interFoam, see
+    // `solver_executable`), in `foamfit run`'s environment, with the plugin on the path.
+    let exe = solver_executable(app).unwrap_or_else(|e| panic!("{e}"));
     let mut ld = plugin_dir().join("lib").into_os_string();
     if let Some(old) = std::env::var_os("LD_LIBRARY_PATH") {
         ld.push(":");
         ld.push(old);
     }
-    let out = Command::new(&exe)
+    let out = openfoam_command(&exe)
         .args(args)
         .current_dir(dir)
         .env("PWD", dir)
-        .env("WM_PROJECT_DIR", openfoam_dir())
         .env("LD_LIBRARY_PATH", ld)
         .envs(envs.iter().copied())
         .output()
-        .unwrap_or_else(|e| panic!("cannot run {}: {e}", exe.display()));
+        .unwrap_or_else(|e| panic!("cannot run {exe}: {e}"));
     let log = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),
