@@ -10,6 +10,8 @@
 //! * [`symmetric_eigen`]: a cyclic Jacobi eigen-decomposition of a symmetric 3x3 matrix with a
 //!   hard bound on the number of sweeps, exact for the degenerate inputs that matter here
 //!   (diagonal, double and triple eigenvalues).
+//! * [`project_orientation`] (the nearest tensor with trace 1 and no negative eigenvalue)
+//!   and [`psd_by_minors`] (positive semi-definiteness without an eigen-decomposition).
 
 use nalgebra::Matrix3;
 
@@ -306,6 +308,31 @@ pub fn symmetric_eigen(a: &SymTensor) -> SymEigen {
     }
 }
 
+/// The nearest orientation tensor of a measured one: clips negative eigenvalues and
+/// renormalises the trace to 1. `None` when nothing positive is left (or not finite).
+pub fn project_orientation(a: &SymTensor) -> Option<SymTensor> {
+    let e = symmetric_eigen(a);
+    let l = e.values.map(|x| x.max(0.0));
+    let s: f64 = l.iter().sum();
+    if !(s > 0.0 && s.is_finite()) {
+        return None;
+    }
+    let mut r = [0.0; 6];
+    for (v, ln) in e.vectors.iter().zip(l) {
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            r[k] += ln / s * v[i] * v[j];
+        }
+    }
+    Some(SymTensor(r))
+}
+
+/// Whether `c + tol I` is positive semi-definite, by its seven principal minors (all must
+/// be non-negative: Sylvester's criterion for semi-definiteness).
+pub fn psd_by_minors(c: &SymTensor, tol: f64) -> bool {
+    // `a - (-tol)` is `a + tol` bit for bit.
+    c.eigenvalues_at_least(-tol)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -451,5 +478,39 @@ mod tests {
         let ev = a.eigenvalues();
         let ii = ev[0] * ev[1] + ev[1] * ev[2] + ev[0] * ev[2];
         assert!((a.second_invariant() - ii).abs() < 1e-14);
+    }
+
+    #[test]
+    fn psd_by_minors_agrees_with_the_eigenvalues() {
+        let mut seed = 17u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..2000 {
+            let c = SymTensor([rnd(), rnd(), rnd(), rnd(), rnd(), rnd()]);
+            let lmin = c.min_eigenvalue();
+            if lmin.abs() > 1e-9 {
+                assert_eq!(psd_by_minors(&c, 0.0), lmin >= 0.0, "{c:?} {lmin}");
+            }
+        }
+        // Singular PSD (rank 1) passes with the tolerance.
+        assert!(psd_by_minors(&SymTensor::aligned([1.0, 2.0, 0.5]), 1e-12));
+    }
+
+    #[test]
+    fn projection_keeps_orientation_tensors_and_repairs_near_ones() {
+        let a = SymTensor([0.5, 0.1, 0.05, 0.3, 0.02, 0.2]);
+        let p = project_orientation(&a).unwrap();
+        assert!(p.max_abs_diff(&a) < 1e-14, "{p:?}");
+        let near = SymTensor([1.0005, 0.0, 0.0, -0.0002, 0.0, 0.0]);
+        let p = project_orientation(&near).unwrap();
+        assert!(
+            (p.trace() - 1.0).abs() < 1e-14 && p.min_eigenvalue() >= 0.0,
+            "{p:?}"
+        );
+        assert!(project_orientation(&SymTensor([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])).is_none());
     }
 }

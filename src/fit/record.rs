@@ -13,10 +13,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::{
-    param_defs, project_orientation, spec_values, FitOptions, FitResult, Optimizer, Probe, ETA_C,
-    ETA_M, TOURNAMENT,
-};
+use super::ga::{ETA_C, ETA_M, TOURNAMENT};
+use super::{param_defs, spec_values, FitOptions, FitResult, Optimizer, Probe};
 use crate::integrate::Scheme;
 use crate::micro::Ensemble;
 use crate::model::ModelKind;
@@ -24,7 +22,7 @@ use crate::params::{
     ClosureParams, FiberParams, FlowParams, InitialParams, ModelParams, Params, SolverParams,
     FORMAT,
 };
-use crate::tensor::SymTensor;
+use crate::tensor::{project_orientation, SymTensor};
 
 /// The objective, as recorded (paper Sect. 2.3; [`super::mse6_of`]).
 pub const OBJECTIVE: &str = "MSE6: mean over the data times and the components A11, A12, \
