@@ -249,6 +249,25 @@ pub enum ParamsError {
     },
 }
 
+/// Why a [`Params`] does not describe a valid model: the field (`model.ci`, a path in
+/// the file's tables) and what is wrong with it. Displayed as `field: message`, as every
+/// caller reports it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct SpecError {
+    pub field: &'static str,
+    pub message: String,
+}
+
+impl SpecError {
+    fn new(field: &'static str, message: impl Into<String>) -> SpecError {
+        SpecError {
+            field,
+            message: message.into(),
+        }
+    }
+}
+
 impl Params {
     /// Reads and checks a parameters file. Errors name the file, and for syntax errors the
     /// line, column and field (from the TOML parser).
@@ -277,55 +296,56 @@ impl Params {
             });
         }
         // Resolve once so every problem is reported at load time.
-        p.model_spec()
-            .map_err(|(field, message)| ParamsError::Invalid {
-                path: origin.to_path_buf(),
-                field,
-                message,
-            })?;
+        p.model_spec().map_err(|e| ParamsError::Invalid {
+            path: origin.to_path_buf(),
+            field: e.field.to_string(),
+            message: e.message,
+        })?;
         Ok(p)
     }
 
-    /// The resolved numerical model. Errors give `(field, message)`.
-    pub fn model_spec(&self) -> Result<ModelSpec, (String, String)> {
+    /// The resolved numerical model. Errors name the field (`model.ci`, ...).
+    pub fn model_spec(&self) -> Result<ModelSpec, SpecError> {
         let kind = self.model.name;
         let r = self.fiber.aspect_ratio;
         crate::limits::aspect_ratio("aspect_ratio", r)
-            .map_err(|m| ("fiber.aspect_ratio".to_string(), m))?;
+            .map_err(|m| SpecError::new("fiber.aspect_ratio", m))?;
         if let Some(phi) = self.fiber.volume_fraction {
             if !(phi > 0.0 && phi < crate::material::PHI_MAX_HEXAGONAL) {
-                return Err((
-                    "fiber.volume_fraction".into(),
+                return Err(SpecError::new(
+                    "fiber.volume_fraction",
                     format!("must be in (0, pi/sqrt(12)), got {phi}"),
                 ));
             }
         }
         let ci = if kind.uses_ci() {
             match &self.model.ci {
-                None => return Err(("model.ci".into(), format!("model '{kind}' needs ci"))),
+                None => {
+                    return Err(SpecError::new(
+                        "model.ci",
+                        format!("model '{kind}' needs ci"),
+                    ))
+                }
                 Some(c) => resolve_ci(c, r, self.fiber.volume_fraction)
-                    .map_err(|m| ("model.ci".to_string(), m))?,
+                    .map_err(|m| SpecError::new("model.ci", m))?,
             }
         } else {
             0.0
         };
         if kind.uses_ci() {
-            crate::limits::ci("ci", ci).map_err(|m| ("model.ci".to_string(), m))?;
+            crate::limits::ci("ci", ci).map_err(|m| SpecError::new("model.ci", m))?;
         }
         let kappa = if kind.uses_kappa() {
             self.model.kappa.ok_or_else(|| {
-                (
-                    "model.kappa".to_string(),
-                    format!("model '{kind}' needs kappa"),
-                )
+                SpecError::new("model.kappa", format!("model '{kind}' needs kappa"))
             })?
         } else {
             1.0
         };
         let b = if kind.uses_b() {
             self.model.b.ok_or_else(|| {
-                (
-                    "model.b".to_string(),
+                SpecError::new(
+                    "model.b",
                     format!("model '{kind}' needs b = [b1, b2, b3, b4, b5]"),
                 )
             })?
@@ -333,31 +353,31 @@ impl Params {
             [0.0; 5]
         };
         if kind.uses_b() {
-            crate::limits::ard_b("b", &b).map_err(|m| ("model.b".to_string(), m))?;
+            crate::limits::ard_b("b", &b).map_err(|m| SpecError::new("model.b", m))?;
         }
-        let need = |v: Option<f64>, uses: bool, key: &str, what: &str| match (v, uses) {
+        let need = |v: Option<f64>, uses: bool, field: &'static str, what: &str| match (v, uses) {
             (Some(v), true) => Ok(Some(v)),
-            (None, true) => Err((
-                format!("model.{key}"),
-                format!("model '{kind}' needs {key} ({what})"),
-            )),
+            (None, true) => {
+                let key = field.trim_start_matches("model.");
+                Err(SpecError::new(
+                    field,
+                    format!("model '{kind}' needs {key} ({what})"),
+                ))
+            }
             (_, false) => Ok(None),
         };
         let d = if kind.uses_d() {
             self.model.d.ok_or_else(|| {
-                (
-                    "model.d".to_string(),
-                    format!("model '{kind}' needs d = [D1, D2, D3]"),
-                )
+                SpecError::new("model.d", format!("model '{kind}' needs d = [D1, D2, D3]"))
             })?
         } else {
             [1.0; 3]
         };
-        let cm = need(self.model.cm, kind.uses_cm(), "cm", "C_M in [0, 1]")?;
+        let cm = need(self.model.cm, kind.uses_cm(), "model.cm", "C_M in [0, 1]")?;
         let omega = need(
             self.model.omega,
             kind.uses_omega(),
-            "omega",
+            "model.omega",
             "Omega in [0, 1]",
         )?;
         let mut spec = ModelSpec {
@@ -389,7 +409,7 @@ impl Params {
                 crate::model::ModelError::Alpha(_) => "model.alpha",
                 crate::model::ModelError::Beta(_) => "model.beta",
             };
-            (field.to_string(), e.to_string())
+            SpecError::new(field, e.to_string())
         })?;
         Ok(spec)
     }

@@ -352,7 +352,7 @@ pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
     // Validate the merged description as if it were a file, naming the field.
     params
         .model_spec()
-        .map_err(|(field, message)| anyhow::anyhow!("{}: {field}: {message}", origin.display()))?;
+        .map_err(|e| anyhow::anyhow!("{}: {e}", origin.display()))?;
     Ok(ResolvedSolve {
         params,
         flow,
@@ -384,10 +384,7 @@ pub fn run(args: SolveArgs) -> Result<()> {
         ("--out", args.out.as_deref(), Kind::File),
         ("--plot", args.plot.as_deref(), Kind::Plot),
     ])?;
-    let spec = r
-        .params
-        .model_spec()
-        .map_err(|(f, m)| anyhow::anyhow!("{f}: {m}"))?;
+    let spec = r.params.model_spec()?;
     let problem = OrientationProblem::new(spec, r.params.closure.name, r.flow, r.a0)?;
     let times = output_grid(r.t_end, r.output_interval);
     let tr = problem.solve(&times, &r.opts)?;

@@ -395,7 +395,7 @@ pub fn find_plugin_library() -> Result<PathBuf, CaseError> {
 pub(crate) fn plugin_model(params: &Params) -> Result<ModelSpec, CaseError> {
     let spec = params
         .model_spec()
-        .map_err(|(f, m)| CaseError::Params(format!("{f}: {m}")))?;
+        .map_err(|e| CaseError::Params(e.to_string()))?;
     if params.closure.name != ClosureKind::Ibof5 {
         return Err(CaseError::Params(format!(
             "closure '{}': the OpenFOAM plugin implements only ibof5",

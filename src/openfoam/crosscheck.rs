@@ -97,7 +97,7 @@ fn compare_params(case: &Path, spec: &ModelSpec) -> ParamsCheck {
     };
     let f = match p.model_spec() {
         Ok(s) => s,
-        Err((field, m)) => return ParamsCheck::Unreadable(format!("{field}: {m}")),
+        Err(e) => return ParamsCheck::Unreadable(e.to_string()),
     };
     let mut d = Vec::new();
     if f.kind != spec.kind {

@@ -318,7 +318,7 @@ impl<'a> Setup<'a> {
         let spec: ModelSpec = case
             .params
             .model_spec()
-            .map_err(|(f, m)| PlateError::Params(format!("{f}: {m}")))?;
+            .map_err(|e| PlateError::Params(e.to_string()))?;
         if case.params.closure.name != crate::closure::ClosureKind::Ibof5 {
             return Err(PlateError::Params(
                 "closure: the OpenFOAM plugin implements only ibof5".into(),
@@ -328,7 +328,7 @@ impl<'a> Setup<'a> {
         for (name, params) in &case.passive {
             let s = params
                 .model_spec()
-                .map_err(|(f, m)| PlateError::Params(format!("{name}: {f}: {m}")))?;
+                .map_err(|e| PlateError::Params(format!("{name}: {e}")))?;
             passive_specs.push((format!("A_{name}"), s));
         }
         let mspec = case.mesh;

@@ -195,9 +195,10 @@ impl FiberOverride {
             }
             p.fiber.volume_fraction = Some(phi);
         }
-        p.model_spec().map_err(|(f, m)| {
+        p.model_spec().map_err(|e| {
             CaseError::Params(format!(
-                "{f} (with the fiber of --aspect-ratio/--volume-fraction): {m}"
+                "{} (with the fiber of --aspect-ratio/--volume-fraction): {}",
+                e.field, e.message
             ))
         })?;
         Ok(p)
