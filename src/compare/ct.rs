@@ -56,9 +56,23 @@ impl CtProfile {
     }
 }
 
+/// The known columns (lower case), in the order of a row's values.
 const COLS: [&str; 7] = [
     "z", "a11", "a22", "a11_min", "a11_max", "a22_min", "a22_max",
 ];
+
+/// The scan bands: indices into [`COLS`] of the mean, its min and its max, and the name.
+const BANDS: [(usize, usize, usize, &str); 2] = [(1, 3, 4, "A11"), (2, 5, 6, "A22")];
+
+/// A CT file's header line: where each of [`COLS`] is in a row.
+struct CtHeader<'a> {
+    /// The header's 1-based line number.
+    line: usize,
+    /// The column names as written.
+    names: Vec<&'a str>,
+    /// The field index of each of [`COLS`], `None` when the file has no such column.
+    idx: [Option<usize>; 7],
+}
 
 /// Reads and validates a CT profile CSV (see the module documentation).
 pub fn read_ct_csv(path: &Path) -> Result<CtProfile, CompareError> {
@@ -72,6 +86,9 @@ pub fn read_ct_csv(path: &Path) -> Result<CtProfile, CompareError> {
 }
 
 /// [`read_ct_csv`] on text already in memory; `path` names it in errors.
+///
+/// The steps: the header (`parse_header`), then per data row its numbers (`parse_row`),
+/// the order of `z` (`ZOrder`) and the values (`check_values`).
 pub fn parse_ct_csv(path: &Path, text: &str) -> Result<CtProfile, CompareError> {
     // Spreadsheet programs start UTF-8 CSV files with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -83,158 +100,21 @@ pub fn parse_ct_csv(path: &Path, text: &str) -> Result<CtProfile, CompareError> 
     let (hline, header) = lines.next().ok_or_else(|| CompareError::Empty {
         path: path.to_path_buf(),
     })?;
-    // index of each known column in the file
-    let mut idx: [Option<usize>; 7] = [None; 7];
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    for (i, name) in names.iter().enumerate() {
-        let lower = name.to_ascii_lowercase();
-        let Some(k) = COLS.iter().position(|c| *c == lower) else {
-            if name.parse::<f64>().is_ok() {
-                return Err(row_err(
-                    path,
-                    hline,
-                    "expected a header line (z,A11,A22,...), found numbers",
-                ));
-            }
-            return Err(row_err(
-                path,
-                hline,
-                format!(
-                    "unknown column '{}' (known: z, A11, A22, A11_min, A11_max, A22_min, A22_max)",
-                    crate::limits::quote(name)
-                ),
-            ));
-        };
-        if idx[k].is_some() {
-            return Err(row_err(path, hline, format!("column '{name}' given twice")));
-        }
-        idx[k] = Some(i);
-    }
-    for (k, need) in ["z", "A11", "A22"].iter().enumerate() {
-        if idx[k].is_none() {
-            return Err(row_err(
-                path,
-                hline,
-                format!("missing column '{need}' (required: z, A11, A22)"),
-            ));
-        }
-    }
-    for (lo, hi, name) in [(3, 4, "A11"), (5, 6, "A22")] {
-        if idx[lo].is_some() != idx[hi].is_some() {
-            return Err(row_err(
-                path,
-                hline,
-                format!("{name}_min and {name}_max must be given together"),
-            ));
-        }
-    }
-    let ncols = names.len();
+    let header = parse_header(path, hline, header)?;
     let mut cols: [Vec<f64>; 7] = Default::default();
-    // (line, z) of the last two rows, to blame a jump rather than the row after it.
-    let mut prev_z: Option<(usize, f64)> = None;
-    let mut prev2_z: Option<f64> = None;
+    let mut z_order = ZOrder::default();
     for (line, row) in lines {
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if fields.len() != ncols {
-            return Err(row_err(
-                path,
-                line,
-                format!("{} columns, the header has {ncols}", fields.len()),
-            ));
-        }
-        let mut v = [f64::NAN; 7];
-        for k in 0..7 {
-            let Some(i) = idx[k] else { continue };
-            let s = fields[i];
-            let x = s.parse::<f64>().map_err(|_| {
-                row_err(
-                    path,
-                    line,
-                    format!(
-                        "{}: '{}' is not a number",
-                        names[i],
-                        crate::limits::quote(s)
-                    ),
-                )
-            })?;
-            if !x.is_finite() {
-                return Err(row_err(path, line, format!("{}: not finite", names[i])));
-            }
-            v[k] = x;
-        }
-        let z = v[0];
-        if z < 0.0 {
-            return Err(row_err(
-                path,
-                line,
-                format!("z = {z} mm is negative (z is the distance from the sprue-side surface)"),
-            ));
-        }
-        if let Some((pline, p)) = prev_z {
-            if z <= p {
-                // 0.3, 99, 0.7: the 99 is wrong, not the 0.7.
-                if prev2_z.is_some_and(|p2| p2 < z) {
-                    return Err(row_err(
-                        path,
-                        pline,
-                        format!(
-                            "z = {p} mm jumps out of order (the rows around it have {} and {z} mm)",
-                            prev2_z.unwrap_or(0.0)
-                        ),
-                    ));
-                }
-                return Err(row_err(
-                    path,
-                    line,
-                    format!("z = {z} mm does not increase (previous row {p} mm)"),
-                ));
-            }
-        }
-        prev2_z = prev_z.map(|(_, p)| p);
-        prev_z = Some((line, z));
-        for k in 1..7 {
-            if idx[k].is_some() && !(-CT_TOL..=1.0 + CT_TOL).contains(&v[k]) {
-                return Err(row_err(
-                    path,
-                    line,
-                    format!(
-                        "{} = {} is outside [0, 1] (a diagonal component of an orientation tensor)",
-                        names[idx[k].unwrap_or(0)],
-                        v[k]
-                    ),
-                ));
-            }
-        }
-        if v[1] + v[2] > 1.0 + CT_TOL {
-            return Err(row_err(
-                path,
-                line,
-                format!(
-                    "A11 + A22 = {} exceeds 1 (the trace of A is 1)",
-                    v[1] + v[2]
-                ),
-            ));
-        }
-        for (val, lo, hi, name) in [(1, 3, 4, "A11"), (2, 5, 6, "A22")] {
-            if idx[lo].is_some() && !(v[lo] - CT_TOL <= v[val] && v[val] <= v[hi] + CT_TOL) {
-                return Err(row_err(
-                    path,
-                    line,
-                    format!(
-                        "{name} = {} is not within {name}_min = {} .. {name}_max = {}",
-                        v[val], v[lo], v[hi]
-                    ),
-                ));
-            }
-        }
-        for k in 0..7 {
-            if idx[k].is_some() {
-                cols[k].push(v[k]);
+        let v = parse_row(path, line, row, &header)?;
+        z_order.push(path, line, v[0])?;
+        check_values(path, line, &v, &header)?;
+        for (k, col) in cols.iter_mut().enumerate() {
+            if header.idx[k].is_some() {
+                col.push(v[k]);
             }
         }
     }
     if cols[0].is_empty() {
-        return Err(row_err(path, hline, "no data rows after the header"));
+        return Err(row_err(path, header.line, "no data rows after the header"));
     }
     let [z, a11, a22, a11lo, a11hi, a22lo, a22hi] = cols;
     let band = |lo: Vec<f64>, hi: Vec<f64>| (!lo.is_empty()).then_some((lo, hi));
@@ -246,6 +126,197 @@ pub fn parse_ct_csv(path: &Path, text: &str) -> Result<CtProfile, CompareError> 
         a11_band: band(a11lo, a11hi),
         a22_band: band(a22lo, a22hi),
     })
+}
+
+/// The header at line `line`: every name one of [`COLS`] (case-insensitive) and given
+/// once, `z`, `A11`, `A22` present, each `_min` with its `_max`.
+fn parse_header<'a>(
+    path: &Path,
+    line: usize,
+    header: &'a str,
+) -> Result<CtHeader<'a>, CompareError> {
+    let mut idx: [Option<usize>; 7] = [None; 7];
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    for (i, name) in names.iter().enumerate() {
+        let lower = name.to_ascii_lowercase();
+        let Some(k) = COLS.iter().position(|c| *c == lower) else {
+            if name.parse::<f64>().is_ok() {
+                return Err(row_err(
+                    path,
+                    line,
+                    "expected a header line (z,A11,A22,...), found numbers",
+                ));
+            }
+            return Err(row_err(
+                path,
+                line,
+                format!(
+                    "unknown column '{}' (known: z, A11, A22, A11_min, A11_max, A22_min, A22_max)",
+                    crate::limits::quote(name)
+                ),
+            ));
+        };
+        if idx[k].is_some() {
+            return Err(row_err(path, line, format!("column '{name}' given twice")));
+        }
+        idx[k] = Some(i);
+    }
+    for (k, need) in ["z", "A11", "A22"].iter().enumerate() {
+        if idx[k].is_none() {
+            return Err(row_err(
+                path,
+                line,
+                format!("missing column '{need}' (required: z, A11, A22)"),
+            ));
+        }
+    }
+    for (_, lo, hi, name) in BANDS {
+        if idx[lo].is_some() != idx[hi].is_some() {
+            return Err(row_err(
+                path,
+                line,
+                format!("{name}_min and {name}_max must be given together"),
+            ));
+        }
+    }
+    Ok(CtHeader { line, names, idx })
+}
+
+/// The values of the data row at line `line` in [`COLS`] order (NaN for a column the
+/// file does not have): as many fields as the header, each present column a finite
+/// number.
+fn parse_row(
+    path: &Path,
+    line: usize,
+    row: &str,
+    header: &CtHeader,
+) -> Result<[f64; 7], CompareError> {
+    let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+    let ncols = header.names.len();
+    if fields.len() != ncols {
+        return Err(row_err(
+            path,
+            line,
+            format!("{} columns, the header has {ncols}", fields.len()),
+        ));
+    }
+    let mut v = [f64::NAN; 7];
+    for (k, slot) in header.idx.iter().enumerate() {
+        let Some(i) = *slot else { continue };
+        let s = fields[i];
+        let x = s.parse::<f64>().map_err(|_| {
+            row_err(
+                path,
+                line,
+                format!(
+                    "{}: '{}' is not a number",
+                    header.names[i],
+                    crate::limits::quote(s)
+                ),
+            )
+        })?;
+        if !x.is_finite() {
+            return Err(row_err(
+                path,
+                line,
+                format!("{}: not finite", header.names[i]),
+            ));
+        }
+        v[k] = x;
+    }
+    Ok(v)
+}
+
+/// The `z` of the rows so far: each `z >= 0` and larger than the one before. It keeps
+/// the last two rows, to blame a jump rather than the row after it.
+#[derive(Default)]
+struct ZOrder {
+    /// (line, z) of the previous row.
+    prev: Option<(usize, f64)>,
+    /// `z` of the row before that.
+    prev2: Option<f64>,
+}
+
+impl ZOrder {
+    /// Checks the `z` of the row at line `line` and records it.
+    fn push(&mut self, path: &Path, line: usize, z: f64) -> Result<(), CompareError> {
+        if z < 0.0 {
+            return Err(row_err(
+                path,
+                line,
+                format!("z = {z} mm is negative (z is the distance from the sprue-side surface)"),
+            ));
+        }
+        if let Some((pline, p)) = self.prev {
+            if z <= p {
+                // 0.3, 99, 0.7: the 99 is wrong, not the 0.7.
+                if let Some(p2) = self.prev2.filter(|&p2| p2 < z) {
+                    return Err(row_err(
+                        path,
+                        pline,
+                        format!(
+                            "z = {p} mm jumps out of order (the rows around it have {p2} and {z} mm)"
+                        ),
+                    ));
+                }
+                return Err(row_err(
+                    path,
+                    line,
+                    format!("z = {z} mm does not increase (previous row {p} mm)"),
+                ));
+            }
+        }
+        self.prev2 = self.prev.map(|(_, p)| p);
+        self.prev = Some((line, z));
+        Ok(())
+    }
+}
+
+/// The value checks of the row at line `line` (within [`CT_TOL`]): every `A` column in
+/// `[0, 1]` (diagonal components of an orientation tensor), `A11 + A22 <= 1`, each mean
+/// within its scan band.
+fn check_values(
+    path: &Path,
+    line: usize,
+    v: &[f64; 7],
+    header: &CtHeader,
+) -> Result<(), CompareError> {
+    for k in 1..7 {
+        let Some(i) = header.idx[k] else { continue };
+        if !(-CT_TOL..=1.0 + CT_TOL).contains(&v[k]) {
+            return Err(row_err(
+                path,
+                line,
+                format!(
+                    "{} = {} is outside [0, 1] (a diagonal component of an orientation tensor)",
+                    header.names[i], v[k]
+                ),
+            ));
+        }
+    }
+    if v[1] + v[2] > 1.0 + CT_TOL {
+        return Err(row_err(
+            path,
+            line,
+            format!(
+                "A11 + A22 = {} exceeds 1 (the trace of A is 1)",
+                v[1] + v[2]
+            ),
+        ));
+    }
+    for (val, lo, hi, name) in BANDS {
+        if header.idx[lo].is_some() && !(v[lo] - CT_TOL <= v[val] && v[val] <= v[hi] + CT_TOL) {
+            return Err(row_err(
+                path,
+                line,
+                format!(
+                    "{name} = {} is not within {name}_min = {} .. {name}_max = {}",
+                    v[val], v[lo], v[hi]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Renders a CT profile as CSV; `comment` lines (if any) are written first, each
