@@ -498,6 +498,131 @@ fn norm(v: &[f64; 6], y: &[f64; 6], rtol: f64, atol: f64) -> f64 {
     error_norm(y, y, v, rtol, atol)
 }
 
+/// Hairer's starting step (HINIT) for the 5th-order pair: an explicit Euler trial step
+/// sizes `h` so that the first step's error is about `rtol`, capped at `t_end`.
+fn dopri5_initial_step(
+    f: &mut Rhs<'_>,
+    y: &[f64; 6],
+    k1: &[f64; 6],
+    t_end: f64,
+    (rtol, atol): (f64, f64),
+    report: &mut SolveReport,
+) -> f64 {
+    let d0 = norm(y, y, rtol, atol);
+    let d1 = norm(k1, y, rtol, atol);
+    let mut h = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    h = h.min(t_end);
+    let y1 = axpy(y, h, &[(1.0, k1)]);
+    let f1 = f(h, &y1, report);
+    let mut df = [0.0; 6];
+    for i in 0..6 {
+        df[i] = f1[i] - k1[i];
+    }
+    let d2 = norm(&df, y, rtol, atol) / h;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(0.2)
+    };
+    (100.0 * h).min(h1).min(t_end)
+}
+
+/// One Dormand-Prince 5(4) step from `(t, y)` of size `h`: the stage derivatives
+/// `k[0..7]` (`k[0]` is the given `k1`, `k[6]` is f at `y_new`, reused by FSAL), the
+/// 5th-order solution and the embedded error estimate.
+struct Dopri5Step {
+    k: [[f64; 6]; 7],
+    y_new: [f64; 6],
+    err: [f64; 6],
+}
+
+fn dopri5_step(
+    f: &mut Rhs<'_>,
+    t: f64,
+    y: &[f64; 6],
+    h: f64,
+    k1: [f64; 6],
+    report: &mut SolveReport,
+) -> Dopri5Step {
+    let k2 = f(t + C2 * h, &axpy(y, h, &[(A21, &k1)]), report);
+    let k3 = f(t + C3 * h, &axpy(y, h, &[(A31, &k1), (A32, &k2)]), report);
+    let k4 = f(
+        t + C4 * h,
+        &axpy(y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+        report,
+    );
+    let k5 = f(
+        t + C5 * h,
+        &axpy(y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+        report,
+    );
+    let k6 = f(
+        t + h,
+        &axpy(
+            y,
+            h,
+            &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+        ),
+        report,
+    );
+    let y_new = axpy(
+        y,
+        h,
+        &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+    );
+    let k7 = f(t + h, &y_new, report);
+    let mut err = [0.0; 6];
+    for i in 0..6 {
+        err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+    }
+    Dopri5Step {
+        k: [k1, k2, k3, k4, k5, k6, k7],
+        y_new,
+        err,
+    }
+}
+
+/// Hairer's 4th-order continuous extension of an accepted step on `[t, t + h]`
+/// (DOPRI5's dense output): `y(t + theta h)` from the step's stages.
+struct Dopri5Dense {
+    y: [f64; 6],
+    r: [[f64; 6]; 4],
+}
+
+impl Dopri5Dense {
+    fn new(y: &[f64; 6], step: &Dopri5Step, h: f64) -> Dopri5Dense {
+        let [k1, _, k3, k4, k5, k6, k7] = &step.k;
+        let mut r = [[0.0; 6]; 4];
+        for i in 0..6 {
+            let ydiff = step.y_new[i] - y[i];
+            let bspl = h * k1[i] - ydiff;
+            r[0][i] = ydiff;
+            r[1][i] = bspl;
+            r[2][i] = ydiff - h * k7[i] - bspl;
+            r[3][i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+        Dopri5Dense { y: *y, r }
+    }
+
+    fn at(&self, th: f64) -> [f64; 6] {
+        let th1 = 1.0 - th;
+        let [r2, r3, r4, r5] = &self.r;
+        let mut v = [0.0; 6];
+        for i in 0..6 {
+            v[i] = self.y[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
+        }
+        v
+    }
+}
+
+/// Dormand-Prince 5(4) with Hairer's PI step-size control and dense output at
+/// `output_times`; every accepted state and every interpolated output goes through the
+/// monitor (trace, eigenvalues, projection).
 fn dopri5(
     f: &mut Rhs<'_>,
     y0: [f64; 6],
@@ -524,28 +649,7 @@ fn dopri5(
         return Ok(out);
     }
     let mut k1 = f(t, &y, &mut mon.report);
-    // Initial step (Hairer's HINIT).
-    let d0 = norm(&y, &y, rtol, atol);
-    let d1 = norm(&k1, &y, rtol, atol);
-    let mut h = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
-    h = h.min(t_end);
-    let y1 = axpy(&y, h, &[(1.0, &k1)]);
-    let f1 = f(t + h, &y1, &mut mon.report);
-    let mut df = [0.0; 6];
-    for i in 0..6 {
-        df[i] = f1[i] - k1[i];
-    }
-    let d2 = norm(&df, &y, rtol, atol) / h;
-    let h1 = if d1.max(d2) <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / d1.max(d2)).powf(0.2)
-    };
-    h = (100.0 * h).min(h1).min(t_end);
+    let mut h = dopri5_initial_step(f, &y, &k1, t_end, (rtol, atol), &mut mon.report);
 
     let mut err_old: f64 = 1e-4;
     let mut steps = 0usize;
@@ -564,43 +668,9 @@ fn dopri5(
         if t + 1.01 * h >= t_end {
             h = t_end - t;
         }
-        let k2 = f(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]), &mut mon.report);
-        let k3 = f(
-            t + C3 * h,
-            &axpy(&y, h, &[(A31, &k1), (A32, &k2)]),
-            &mut mon.report,
-        );
-        let k4 = f(
-            t + C4 * h,
-            &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-            &mut mon.report,
-        );
-        let k5 = f(
-            t + C5 * h,
-            &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-            &mut mon.report,
-        );
-        let k6 = f(
-            t + h,
-            &axpy(
-                &y,
-                h,
-                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-            ),
-            &mut mon.report,
-        );
-        let y_new = axpy(
-            &y,
-            h,
-            &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-        );
-        let k7 = f(t + h, &y_new, &mut mon.report);
-        let mut err = [0.0; 6];
-        for i in 0..6 {
-            err[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        }
-        let e = error_norm(&y, &y_new, &err, rtol, atol);
+        let step = dopri5_step(f, t, &y, h, k1, &mut mon.report);
+        let y_new = step.y_new;
+        let e = error_norm(&y, &y_new, &step.err, rtol, atol);
         if !e.is_finite() {
             mon.report.rejected_steps += 1;
             h *= 0.1;
@@ -611,67 +681,44 @@ fn dopri5(
         let fac11 = e.powf(0.2 - 0.04 * 0.75);
         let mut fac = fac11 / err_old.powf(0.04);
         fac = (fac / 0.9).clamp(0.1, 5.0);
-        if e <= 1.0 {
-            err_old = e.max(1e-4);
-            let t_new = t + h;
-            let mut y_acc = y_new;
-            mon.accept(t_new, &mut y_acc)?;
-            mon.report.accepted_steps += 1;
-            let projected = y_acc != y_new;
-            // Dense output on [t, t_new].
-            if next_out < output_times.len() && output_times[next_out] <= t_new {
-                let mut r2 = [0.0; 6];
-                let mut r3 = [0.0; 6];
-                let mut r4 = [0.0; 6];
-                let mut r5 = [0.0; 6];
-                for i in 0..6 {
-                    let ydiff = y_new[i] - y[i];
-                    let bspl = h * k1[i] - ydiff;
-                    r2[i] = ydiff;
-                    r3[i] = bspl;
-                    r4[i] = ydiff - h * k7[i] - bspl;
-                    r5[i] = h
-                        * (D1 * k1[i]
-                            + D3 * k3[i]
-                            + D4 * k4[i]
-                            + D5 * k5[i]
-                            + D6 * k6[i]
-                            + D7 * k7[i]);
-                }
-                while next_out < output_times.len() && output_times[next_out] <= t_new {
-                    let to = output_times[next_out];
-                    if to >= t_new {
-                        out.push(y_acc);
-                    } else {
-                        let th = (to - t) / h;
-                        let th1 = 1.0 - th;
-                        let mut v = [0.0; 6];
-                        for i in 0..6 {
-                            v[i] = y[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
-                        }
-                        // The interpolant can dip below the step ends: check it too.
-                        mon.accept(to, &mut v)?;
-                        out.push(v);
-                    }
-                    next_out += 1;
-                }
-            }
-            y = y_acc;
-            t = t_new;
-            // FSAL: k7 is f at the new point unless the state was projected.
-            k1 = if projected {
-                f(t, &y, &mut mon.report)
-            } else {
-                k7
-            };
-            let fac = if last_rejected { fac.max(1.0) } else { fac };
-            h /= fac;
-            last_rejected = false;
-        } else {
+        if e > 1.0 {
             mon.report.rejected_steps += 1;
             h /= (fac11 / 0.9).clamp(1.0, 10.0);
             last_rejected = true;
+            continue;
         }
+        err_old = e.max(1e-4);
+        let t_new = t + h;
+        let mut y_acc = y_new;
+        mon.accept(t_new, &mut y_acc)?;
+        mon.report.accepted_steps += 1;
+        let projected = y_acc != y_new;
+        if next_out < output_times.len() && output_times[next_out] <= t_new {
+            let dense = Dopri5Dense::new(&y, &step, h);
+            while next_out < output_times.len() && output_times[next_out] <= t_new {
+                let to = output_times[next_out];
+                if to >= t_new {
+                    out.push(y_acc);
+                } else {
+                    let mut v = dense.at((to - t) / h);
+                    // The interpolant can dip below the step ends: check it too.
+                    mon.accept(to, &mut v)?;
+                    out.push(v);
+                }
+                next_out += 1;
+            }
+        }
+        y = y_acc;
+        t = t_new;
+        // FSAL: k7 is f at the new point unless the state was projected.
+        k1 = if projected {
+            f(t, &y, &mut mon.report)
+        } else {
+            step.k[6]
+        };
+        let fac = if last_rejected { fac.max(1.0) } else { fac };
+        h /= fac;
+        last_rejected = false;
     }
     while out.len() < output_times.len() {
         out.push(y);
