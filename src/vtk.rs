@@ -493,7 +493,45 @@ fn add_piece(
     first: bool,
     legacy: bool,
 ) -> Result<(), VtkError> {
-    let coords = buffer_f64(path, "points", &p.points)?;
+    let base = grid.points.len();
+    let n_points = add_points(path, grid, &p.points)?;
+    let n_cells = p.cells.types.len();
+    let lists = vertex_lists(path, &p.cells.cell_verts, n_cells)?;
+    add_cells(path, grid, &p.cells.types, lists, (base, n_points), legacy)?;
+    let arrays = cell_arrays(path, &p.data.cell, n_cells)?;
+    if first {
+        grid.cell_data = arrays;
+        for a in &p.data.point {
+            match a {
+                Attribute::DataArray(d) => grid.point_data.push(d.name.clone()),
+                Attribute::Field { data_array, .. } => {
+                    grid.point_data
+                        .extend(data_array.iter().map(|f| f.name.clone()));
+                }
+            }
+        }
+    } else {
+        // A later piece continues every array of the first.
+        for a in &mut grid.cell_data {
+            let Some(b) = arrays
+                .iter()
+                .find(|b| b.name == a.name && b.n_comp == a.n_comp)
+            else {
+                return Err(invalid(
+                    path,
+                    format!("cell data '{}' is missing in a later piece", a.name),
+                ));
+            };
+            a.values.extend_from_slice(&b.values);
+        }
+    }
+    Ok(())
+}
+
+/// Appends a piece's points to the grid (finite coordinates, whole triples); returns how
+/// many it had.
+fn add_points(path: &Path, grid: &mut Grid, points: &IOBuffer) -> Result<usize, VtkError> {
+    let coords = buffer_f64(path, "points", points)?;
     if coords.len() % 3 != 0 {
         return Err(invalid(
             path,
@@ -501,26 +539,25 @@ fn add_piece(
         ));
     }
     let base = grid.points.len();
-    let n_points = coords.len() / 3;
     for (i, c) in coords.chunks_exact(3).enumerate() {
         if c.iter().any(|x| !x.is_finite()) {
             return Err(invalid(path, format!("point {}: not finite", base + i)));
         }
         grid.points.push([c[0], c[1], c[2]]);
     }
-    let types = &p.cells.types;
-    let n_cells = types.len();
+    Ok(coords.len() / 3)
+}
+
+/// Each cell's raw vertex list (piece-local indices; a legacy polyhedron's is its face
+/// stream) from either layout: legacy `n v1 .. vn` runs or XML connectivity + offsets
+/// (with or without the leading 0 some writers put).
+fn vertex_lists(
+    path: &Path,
+    verts: &VertexNumbers,
+    n_cells: usize,
+) -> Result<Vec<Vec<usize>>, VtkError> {
     let mut lists: Vec<Vec<usize>> = Vec::with_capacity(n_cells);
-    let idx = |v: u64, cell: usize| -> Result<usize, VtkError> {
-        if v as u128 >= n_points as u128 {
-            return Err(invalid(
-                path,
-                format!("cell {cell}: point index {v} out of range ({n_points} points)"),
-            ));
-        }
-        Ok(base + v as usize)
-    };
-    match &p.cells.cell_verts {
+    match verts {
         VertexNumbers::Legacy {
             num_cells,
             vertices,
@@ -577,12 +614,35 @@ fn add_piece(
             }
         }
     }
+    Ok(lists)
+}
+
+/// Appends the piece's cells: vertex indices checked against the piece's `n_points` and
+/// shifted by `base` (the points of earlier pieces); a legacy polyhedron's face stream
+/// (`nFaces`, then per face `nPoints` and its points) becomes its faces and distinct
+/// points.
+fn add_cells(
+    path: &Path,
+    grid: &mut Grid,
+    types: &[CellType],
+    lists: Vec<Vec<usize>>,
+    (base, n_points): (usize, usize),
+    legacy: bool,
+) -> Result<(), VtkError> {
+    let idx = |v: u64, cell: usize| -> Result<usize, VtkError> {
+        if v as u128 >= n_points as u128 {
+            return Err(invalid(
+                path,
+                format!("cell {cell}: point index {v} out of range ({n_points} points)"),
+            ));
+        }
+        Ok(base + v as usize)
+    };
     let cell_base = grid.cells.len();
     for (c, (t, list)) in types.iter().zip(lists).enumerate() {
         let ci = cell_base + c;
         let kind = *t as u8;
         let (verts, faces) = if kind == cell_type::POLYHEDRON && legacy {
-            // legacy face stream: nFaces, then per face nPoints and its points
             let bad = || invalid(path, format!("cell {ci}: malformed polyhedron face stream"));
             let nf = *list.first().ok_or_else(bad)?;
             let mut faces = Vec::new();
@@ -610,7 +670,16 @@ fn add_piece(
         };
         grid.cells.push(Cell { kind, verts, faces });
     }
-    // cell data
+    Ok(())
+}
+
+/// A piece's cell-data arrays (plain data arrays and the members of FIELD blocks), each
+/// with `n_comp` values per cell.
+fn cell_arrays(
+    path: &Path,
+    attributes: &[Attribute],
+    n_cells: usize,
+) -> Result<Vec<Array>, VtkError> {
     let mut arrays: Vec<Array> = Vec::new();
     let mut push = |name: &str, n_comp: usize, buf: &IOBuffer| -> Result<(), VtkError> {
         let values = buffer_f64(path, &format!("cell data '{name}'"), buf)?;
@@ -630,7 +699,7 @@ fn add_piece(
         });
         Ok(())
     };
-    for a in &p.data.cell {
+    for a in attributes {
         match a {
             Attribute::DataArray(d) => push(&d.name, d.elem.num_comp() as usize, &d.data)?,
             Attribute::Field { data_array, .. } => {
@@ -640,32 +709,7 @@ fn add_piece(
             }
         }
     }
-    if first {
-        grid.cell_data = arrays;
-        for a in &p.data.point {
-            match a {
-                Attribute::DataArray(d) => grid.point_data.push(d.name.clone()),
-                Attribute::Field { data_array, .. } => {
-                    grid.point_data
-                        .extend(data_array.iter().map(|f| f.name.clone()));
-                }
-            }
-        }
-    } else {
-        for a in &mut grid.cell_data {
-            let Some(b) = arrays
-                .iter()
-                .find(|b| b.name == a.name && b.n_comp == a.n_comp)
-            else {
-                return Err(invalid(
-                    path,
-                    format!("cell data '{}' is missing in a later piece", a.name),
-                ));
-            };
-            a.values.extend_from_slice(&b.values);
-        }
-    }
-    Ok(())
+    Ok(arrays)
 }
 
 // ---------------------------------------------------------------------------------------
