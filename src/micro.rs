@@ -178,126 +178,15 @@ pub fn parse_series(text: &str, path: &Path) -> Result<MicroSeries, MicroError> 
             continue;
         }
         if layout.is_none() && times.is_empty() && line.starts_with(|c: char| c.is_alphabetic()) {
-            let h = normalized_header(line);
-            layout = Some(if h == HEADER7.to_ascii_lowercase() {
-                Layout::Sym6
-            } else if h == HEADER10.to_ascii_lowercase() {
-                Layout::Full9
-            } else {
-                return Err(row_err(
-                    path,
-                    line_no,
-                    format!(
-                        "unknown header '{}'; expected '{HEADER7}', '{HEADER10}', or no header with 10 columns",
-                        crate::limits::quote(line)
-                    ),
-                ));
-            });
+            layout = Some(header_layout(line, path, line_no)?);
             continue;
         }
         let lay = *layout.get_or_insert(Layout::Full9);
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != lay.columns() {
-            return Err(row_err(
-                path,
-                line_no,
-                format!(
-                    "expected {} columns ({}), found {}",
-                    lay.columns(),
-                    lay.name(),
-                    fields.len()
-                ),
-            ));
-        }
-        let mut v = [0.0; 10];
-        for (c, f) in fields.iter().enumerate() {
-            let x: f64 = f.parse().map_err(|_| {
-                row_err(
-                    path,
-                    line_no,
-                    format!(
-                        "column {}: '{}' is not a number",
-                        c + 1,
-                        crate::limits::quote(f)
-                    ),
-                )
-            })?;
-            if !x.is_finite() {
-                return Err(row_err(
-                    path,
-                    line_no,
-                    format!("column {}: value '{f}' is not finite", c + 1),
-                ));
-            }
-            v[c] = x;
-        }
+        let v = row_numbers(line, lay, path, line_no)?;
         let t = v[0];
-        if times.is_empty() && t < 0.0 {
-            return Err(row_err(
-                path,
-                line_no,
-                format!("the first time is {t} s: times are s since the start of the flow, >= 0"),
-            ));
-        }
-        if let Some(&prev) = times.last() {
-            if t <= prev {
-                return Err(row_err(
-                    path,
-                    line_no,
-                    format!("time {t} does not increase (previous row: {prev})"),
-                ));
-            }
-        }
-        let a = match lay {
-            Layout::Sym6 => SymTensor([v[1], v[2], v[3], v[4], v[5], v[6]]),
-            Layout::Full9 => {
-                // v[1..10] = A11 A12 A13 A21 A22 A23 A31 A32 A33
-                let pairs = [
-                    (2, 4, "A12", "A21"),
-                    (3, 7, "A13", "A31"),
-                    (6, 8, "A23", "A32"),
-                ];
-                for (i, j, ni, nj) in pairs {
-                    let d = (v[i] - v[j]).abs();
-                    if d > SYMMETRY_TOL {
-                        return Err(row_err(
-                            path,
-                            line_no,
-                            format!(
-                                "not symmetric: {ni} = {} but {nj} = {} (|difference| {d:.3e} > {SYMMETRY_TOL:e})",
-                                v[i], v[j]
-                            ),
-                        ));
-                    }
-                }
-                SymTensor([
-                    v[1],
-                    0.5 * (v[2] + v[4]),
-                    0.5 * (v[3] + v[7]),
-                    v[5],
-                    0.5 * (v[6] + v[8]),
-                    v[9],
-                ])
-            }
-        };
-        let tr = a.trace();
-        if (tr - 1.0).abs() > TRACE_TOL {
-            return Err(row_err(
-                path,
-                line_no,
-                format!("trace A11 + A22 + A33 = {tr} at t = {t}, must be 1 within {TRACE_TOL:e}"),
-            ));
-        }
-        let lmin = a.min_eigenvalue();
-        if lmin < -PSD_TOL {
-            return Err(row_err(
-                path,
-                line_no,
-                format!(
-                    "not positive semi-definite at t = {t}: smallest eigenvalue {lmin:.4e} < -{PSD_TOL:e}"
-                ),
-            ));
-        }
+        check_time(t, times.last().copied(), path, line_no)?;
+        let a = row_tensor(&v, lay, path, line_no)?;
+        check_orientation(&a, t, path, line_no)?;
         times.push(t);
         states.push(a);
     }
@@ -317,6 +206,152 @@ pub fn parse_series(text: &str, path: &Path) -> Result<MicroSeries, MicroError> 
             states,
         }),
     }
+}
+
+/// The layout a header line names (7 or 10 columns, case and spacing ignored).
+fn header_layout(line: &str, path: &Path, line_no: usize) -> Result<Layout, MicroError> {
+    let h = normalized_header(line);
+    if h == HEADER7.to_ascii_lowercase() {
+        Ok(Layout::Sym6)
+    } else if h == HEADER10.to_ascii_lowercase() {
+        Ok(Layout::Full9)
+    } else {
+        Err(row_err(
+            path,
+            line_no,
+            format!(
+                "unknown header '{}'; expected '{HEADER7}', '{HEADER10}', or no header with 10 columns",
+                crate::limits::quote(line)
+            ),
+        ))
+    }
+}
+
+/// A data row's finite numbers, as many as the layout has columns (`v[0]` is the time).
+fn row_numbers(
+    line: &str,
+    lay: Layout,
+    path: &Path,
+    line_no: usize,
+) -> Result<[f64; 10], MicroError> {
+    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+    if fields.len() != lay.columns() {
+        return Err(row_err(
+            path,
+            line_no,
+            format!(
+                "expected {} columns ({}), found {}",
+                lay.columns(),
+                lay.name(),
+                fields.len()
+            ),
+        ));
+    }
+    let mut v = [0.0; 10];
+    for (c, f) in fields.iter().enumerate() {
+        let x: f64 = f.parse().map_err(|_| {
+            row_err(
+                path,
+                line_no,
+                format!(
+                    "column {}: '{}' is not a number",
+                    c + 1,
+                    crate::limits::quote(f)
+                ),
+            )
+        })?;
+        if !x.is_finite() {
+            return Err(row_err(
+                path,
+                line_no,
+                format!("column {}: value '{f}' is not finite", c + 1),
+            ));
+        }
+        v[c] = x;
+    }
+    Ok(v)
+}
+
+/// Times start at or after 0 (s since the start of the flow) and increase strictly.
+fn check_time(t: f64, prev: Option<f64>, path: &Path, line_no: usize) -> Result<(), MicroError> {
+    match prev {
+        None if t < 0.0 => Err(row_err(
+            path,
+            line_no,
+            format!("the first time is {t} s: times are s since the start of the flow, >= 0"),
+        )),
+        Some(prev) if t <= prev => Err(row_err(
+            path,
+            line_no,
+            format!("time {t} does not increase (previous row: {prev})"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The row's orientation tensor; a 9-component row must be symmetric within
+/// `SYMMETRY_TOL` and gives the mean of each off-diagonal pair.
+fn row_tensor(
+    v: &[f64; 10],
+    lay: Layout,
+    path: &Path,
+    line_no: usize,
+) -> Result<SymTensor, MicroError> {
+    match lay {
+        Layout::Sym6 => Ok(SymTensor([v[1], v[2], v[3], v[4], v[5], v[6]])),
+        Layout::Full9 => {
+            // v[1..10] = A11 A12 A13 A21 A22 A23 A31 A32 A33
+            let pairs = [
+                (2, 4, "A12", "A21"),
+                (3, 7, "A13", "A31"),
+                (6, 8, "A23", "A32"),
+            ];
+            for (i, j, ni, nj) in pairs {
+                let d = (v[i] - v[j]).abs();
+                if d > SYMMETRY_TOL {
+                    return Err(row_err(
+                        path,
+                        line_no,
+                        format!(
+                            "not symmetric: {ni} = {} but {nj} = {} (|difference| {d:.3e} > {SYMMETRY_TOL:e})",
+                            v[i], v[j]
+                        ),
+                    ));
+                }
+            }
+            Ok(SymTensor([
+                v[1],
+                0.5 * (v[2] + v[4]),
+                0.5 * (v[3] + v[7]),
+                v[5],
+                0.5 * (v[6] + v[8]),
+                v[9],
+            ]))
+        }
+    }
+}
+
+/// A is an orientation tensor: trace 1 within `TRACE_TOL`, eigenvalues >= -`PSD_TOL`.
+fn check_orientation(a: &SymTensor, t: f64, path: &Path, line_no: usize) -> Result<(), MicroError> {
+    let tr = a.trace();
+    if (tr - 1.0).abs() > TRACE_TOL {
+        return Err(row_err(
+            path,
+            line_no,
+            format!("trace A11 + A22 + A33 = {tr} at t = {t}, must be 1 within {TRACE_TOL:e}"),
+        ));
+    }
+    let lmin = a.min_eigenvalue();
+    if lmin < -PSD_TOL {
+        return Err(row_err(
+            path,
+            line_no,
+            format!(
+                "not positive semi-definite at t = {t}: smallest eigenvalue {lmin:.4e} < -{PSD_TOL:e}"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Realizations on a common time grid: mean and component-wise min/max.
