@@ -307,7 +307,38 @@ fn legacy_type_size(t: &str) -> Option<usize> {
 /// Removes a data-set-level `FIELD` block right after the `DATASET` line (foamToVTK writes
 /// its `TimeValue` there, which vtkio's legacy parser refuses) and returns its `TimeValue`.
 fn strip_legacy_field_data(path: &Path, b: &[u8]) -> Result<(Vec<u8>, Option<f64>), VtkError> {
-    // The four header lines: version, title, ASCII|BINARY, DATASET.
+    let (head_end, binary) = legacy_header(path, b)?;
+    let mut p = head_end;
+    while p < b.len() && b[p].is_ascii_whitespace() {
+        p += 1;
+    }
+    let (first, mut q) = line_at(b, p);
+    let toks: Vec<&str> = first.split_whitespace().collect();
+    if toks.first().map(|t| t.eq_ignore_ascii_case("FIELD")) != Some(true) {
+        return Ok((b.to_vec(), None));
+    }
+    let n_arrays: usize = toks
+        .get(2)
+        .and_then(|t| t.parse().ok())
+        .filter(|&n: &usize| n <= 64)
+        .ok_or_else(|| parse_err(path, format!("bad FIELD line '{first}'")))?;
+    let mut time = None;
+    for _ in 0..n_arrays {
+        let array = skip_field_array(path, b, q, binary)?;
+        q = array.end;
+        if array.name == "TimeValue" && array.count == 1 {
+            time = array.first_value.filter(|t| t.is_finite());
+        }
+    }
+    let mut out = b[..head_end].to_vec();
+    out.push(b'\n');
+    out.extend_from_slice(&b[q.min(b.len())..]);
+    Ok((out, time))
+}
+
+/// The legacy file's four header lines (version, title, ASCII|BINARY, DATASET): where
+/// they end and whether the data are binary.
+fn legacy_header(path: &Path, b: &[u8]) -> Result<(usize, bool), VtkError> {
     let mut pos = 0;
     let mut lines: Vec<String> = Vec::new();
     for _ in 0..4 {
@@ -342,99 +373,101 @@ fn strip_legacy_field_data(path: &Path, b: &[u8]) -> Result<(Vec<u8>, Option<f64
             ))
         }
     };
-    let head_end = pos;
-    // skip blank lines
-    let mut p = pos;
-    while p < b.len() && b[p].is_ascii_whitespace() {
-        p += 1;
+    Ok((pos, binary))
+}
+
+/// The trimmed line starting at `p` and where the next one starts.
+fn line_at(b: &[u8], p: usize) -> (String, usize) {
+    let n = b[p..]
+        .iter()
+        .position(|&c| c == b'\n')
+        .unwrap_or(b.len() - p);
+    (
+        String::from_utf8_lossy(&b[p..p + n]).trim().to_string(),
+        (p + n + 1).min(b.len()),
+    )
+}
+
+/// One array of a legacy `FIELD` block as skipped over: its name, value count, first
+/// value (for `TimeValue`) and where the block continues.
+struct FieldArray {
+    name: String,
+    count: usize,
+    first_value: Option<f64>,
+    end: usize,
+}
+
+/// Skips the `FIELD` array whose declaration (`name components tuples type`) follows `q`
+/// (after blank space): its values are big-endian binary or whitespace-separated text.
+fn skip_field_array(
+    path: &Path,
+    b: &[u8],
+    mut q: usize,
+    binary: bool,
+) -> Result<FieldArray, VtkError> {
+    while q < b.len() && b[q].is_ascii_whitespace() {
+        q += 1;
     }
-    let line_at = |p: usize| -> (String, usize) {
-        let n = b[p..]
-            .iter()
-            .position(|&c| c == b'\n')
-            .unwrap_or(b.len() - p);
-        (
-            String::from_utf8_lossy(&b[p..p + n]).trim().to_string(),
-            (p + n + 1).min(b.len()),
-        )
-    };
-    let (first, mut q) = line_at(p);
-    let toks: Vec<&str> = first.split_whitespace().collect();
-    if toks.first().map(|t| t.eq_ignore_ascii_case("FIELD")) != Some(true) {
-        return Ok((b.to_vec(), None));
+    let (decl, after) = line_at(b, q);
+    let d: Vec<&str> = decl.split_whitespace().collect();
+    let bad = || parse_err(path, format!("bad FIELD array line '{decl}'"));
+    if d.len() != 4 {
+        return Err(bad());
     }
-    let n_arrays: usize = toks
-        .get(2)
-        .and_then(|t| t.parse().ok())
-        .filter(|&n: &usize| n <= 64)
-        .ok_or_else(|| parse_err(path, format!("bad FIELD line '{first}'")))?;
-    let mut time = None;
-    for _ in 0..n_arrays {
-        while q < b.len() && b[q].is_ascii_whitespace() {
-            q += 1;
+    let nc: usize = d[1].parse().map_err(|_| bad())?;
+    let nt: usize = d[2].parse().map_err(|_| bad())?;
+    let size = legacy_type_size(d[3]).ok_or_else(bad)?;
+    let count = nc
+        .checked_mul(nt)
+        .filter(|&c| c <= b.len())
+        .ok_or_else(bad)?;
+    q = after;
+    let mut first_value = None;
+    if binary {
+        let nbytes = count.checked_mul(size).ok_or_else(bad)?;
+        if q + nbytes > b.len() {
+            return Err(parse_err(
+                path,
+                format!("FIELD array '{}' is truncated", d[0]),
+            ));
         }
-        let (decl, after) = line_at(q);
-        let d: Vec<&str> = decl.split_whitespace().collect();
-        let bad = || parse_err(path, format!("bad FIELD array line '{decl}'"));
-        if d.len() != 4 {
-            return Err(bad());
+        if count >= 1 {
+            let v = &b[q..q + size];
+            first_value = match d[3].to_ascii_lowercase().as_str() {
+                "float" => Some(f32::from_be_bytes([v[0], v[1], v[2], v[3]]) as f64),
+                "double" => Some(f64::from_be_bytes([
+                    v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
+                ])),
+                _ => None,
+            };
         }
-        let nc: usize = d[1].parse().map_err(|_| bad())?;
-        let nt: usize = d[2].parse().map_err(|_| bad())?;
-        let size = legacy_type_size(d[3]).ok_or_else(bad)?;
-        let count = nc
-            .checked_mul(nt)
-            .filter(|&c| c <= b.len())
-            .ok_or_else(bad)?;
-        q = after;
-        let mut first_value = None;
-        if binary {
-            let nbytes = count.checked_mul(size).ok_or_else(bad)?;
-            if q + nbytes > b.len() {
+        q += nbytes;
+    } else {
+        for k in 0..count {
+            while q < b.len() && b[q].is_ascii_whitespace() {
+                q += 1;
+            }
+            let s = q;
+            while q < b.len() && !b[q].is_ascii_whitespace() {
+                q += 1;
+            }
+            if s == q {
                 return Err(parse_err(
                     path,
                     format!("FIELD array '{}' is truncated", d[0]),
                 ));
             }
-            if count >= 1 {
-                let v = &b[q..q + size];
-                first_value = match d[3].to_ascii_lowercase().as_str() {
-                    "float" => Some(f32::from_be_bytes([v[0], v[1], v[2], v[3]]) as f64),
-                    "double" => Some(f64::from_be_bytes([
-                        v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
-                    ])),
-                    _ => None,
-                };
+            if k == 0 {
+                first_value = String::from_utf8_lossy(&b[s..q]).parse::<f64>().ok();
             }
-            q += nbytes;
-        } else {
-            for k in 0..count {
-                while q < b.len() && b[q].is_ascii_whitespace() {
-                    q += 1;
-                }
-                let s = q;
-                while q < b.len() && !b[q].is_ascii_whitespace() {
-                    q += 1;
-                }
-                if s == q {
-                    return Err(parse_err(
-                        path,
-                        format!("FIELD array '{}' is truncated", d[0]),
-                    ));
-                }
-                if k == 0 {
-                    first_value = String::from_utf8_lossy(&b[s..q]).parse::<f64>().ok();
-                }
-            }
-        }
-        if d[0] == "TimeValue" && count == 1 {
-            time = first_value.filter(|t| t.is_finite());
         }
     }
-    let mut out = b[..head_end].to_vec();
-    out.push(b'\n');
-    out.extend_from_slice(&b[q.min(b.len())..]);
-    Ok((out, time))
+    Ok(FieldArray {
+        name: d[0].to_string(),
+        count,
+        first_value,
+        end: q,
+    })
 }
 
 fn buffer_f64(path: &Path, what: &str, buf: &IOBuffer) -> Result<Vec<f64>, VtkError> {
