@@ -371,71 +371,9 @@ pub fn fit_ensemble(
     let realizations_started = Instant::now();
     let mut realizations = Vec::new();
     if opts.realizations && ensemble.members.len() >= 2 {
-        let targets = ensemble
-            .members
-            .iter()
-            .map(Target::from_series)
-            .collect::<Result<Vec<_>, _>>()?;
-        let z_best = obj.encode(&x);
-        let planned = match settings.optimizer {
-            Optimizer::GaNm => settings.realization_nm_iters * 2,
-            Optimizer::GaLm => settings.realization_lm_iters as u64 * (obj.dim() as u64 + 2),
-        };
-        progress.stage("realizations", targets.len() as u64 * planned);
-        let results = targets
-            .par_iter()
-            .enumerate()
-            .map(|(i, t)| -> Result<(RealizationFit, u64), FitError> {
-                let o = Objective::new(opts.kind, &opts.setup, t, progress)?;
-                let start_cost = o.cost_z(&z_best);
-                let mut start = Candidate {
-                    z: z_best.clone(),
-                    cost: start_cost,
-                };
-                if settings.realization_ga {
-                    let mut rng =
-                        ChaCha8Rng::seed_from_u64(opts.seed.wrapping_add(7919 * (i as u64 + 1)));
-                    let pop = genetic_algorithm(
-                        &o,
-                        std::slice::from_ref(&z_best),
-                        settings.population / 2,
-                        settings.generations / 2,
-                        &mut rng,
-                    );
-                    if let Some(c) = pop.first() {
-                        if c.cost < start.cost {
-                            start = c.clone();
-                        }
-                    }
-                }
-                let r = match settings.optimizer {
-                    Optimizer::GaNm => {
-                        nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?
-                    }
-                    Optimizer::GaLm => {
-                        let x0 = o.decode(&start.z);
-                        match lm::levenberg_marquardt(&o, &x0, settings.realization_lm_iters) {
-                            Some(r) if r.best.cost < start.cost => r.best,
-                            _ => start.clone(),
-                        }
-                    }
-                };
-                let spec = o.resolve_z(&r.z).0;
-                Ok((
-                    RealizationFit {
-                        path: t.label.clone().into(),
-                        spec,
-                        mse6: r.cost,
-                        mse6_ensemble_params: start_cost,
-                    },
-                    o.evaluations(),
-                ))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        for (r, n) in results {
-            evaluations += n;
-            realizations.push(r);
-        }
+        let (fits, n) = fit_realizations(ensemble, opts, &settings, &obj, &x, progress)?;
+        evaluations += n;
+        realizations = fits;
     }
     let realization_seconds = realizations_started.elapsed().as_secs_f64();
     let params = obj
@@ -465,6 +403,90 @@ pub fn fit_ensemble(
         seconds: started.elapsed().as_secs_f64(),
         times: ensemble.times.clone(),
     })
+}
+
+/// Every realization fitted on its own (in parallel), started from the ensemble optimum
+/// `x`: the spread of the parameters over the realizations. Also the evaluations used.
+fn fit_realizations(
+    ensemble: &Ensemble,
+    opts: &FitOptions,
+    settings: &BudgetSettings,
+    obj: &Objective<'_>,
+    x: &[f64],
+    progress: &dyn Progress,
+) -> Result<(Vec<RealizationFit>, u64), FitError> {
+    let targets = ensemble
+        .members
+        .iter()
+        .map(Target::from_series)
+        .collect::<Result<Vec<_>, _>>()?;
+    let z_best = obj.encode(x);
+    let planned = match settings.optimizer {
+        Optimizer::GaNm => settings.realization_nm_iters * 2,
+        Optimizer::GaLm => settings.realization_lm_iters as u64 * (obj.dim() as u64 + 2),
+    };
+    progress.stage("realizations", targets.len() as u64 * planned);
+    let results = targets
+        .par_iter()
+        .enumerate()
+        .map(|(i, t)| fit_realization(opts, settings, t, i, &z_best, progress))
+        .collect::<Result<Vec<_>, _>>()?;
+    let evaluations = results.iter().map(|(_, n)| n).sum();
+    Ok((results.into_iter().map(|(r, _)| r).collect(), evaluations))
+}
+
+/// Realization `index` fitted from the ensemble optimum `z_best` (unit-cube coordinates):
+/// a half-size GA when the budget asks for one, then the local optimizer; never worse
+/// than the start.
+fn fit_realization(
+    opts: &FitOptions,
+    settings: &BudgetSettings,
+    target: &Target,
+    index: usize,
+    z_best: &[f64],
+    progress: &dyn Progress,
+) -> Result<(RealizationFit, u64), FitError> {
+    let o = Objective::new(opts.kind, &opts.setup, target, progress)?;
+    let start_cost = o.cost_z(z_best);
+    let mut start = Candidate {
+        z: z_best.to_vec(),
+        cost: start_cost,
+    };
+    if settings.realization_ga {
+        let mut rng = ChaCha8Rng::seed_from_u64(opts.seed.wrapping_add(7919 * (index as u64 + 1)));
+        let pop = genetic_algorithm(
+            &o,
+            std::slice::from_ref(&start.z),
+            settings.population / 2,
+            settings.generations / 2,
+            &mut rng,
+        );
+        if let Some(c) = pop.first() {
+            if c.cost < start.cost {
+                start = c.clone();
+            }
+        }
+    }
+    let r = match settings.optimizer {
+        Optimizer::GaNm => nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?,
+        Optimizer::GaLm => {
+            let x0 = o.decode(&start.z);
+            match lm::levenberg_marquardt(&o, &x0, settings.realization_lm_iters) {
+                Some(r) if r.best.cost < start.cost => r.best,
+                _ => start.clone(),
+            }
+        }
+    };
+    let spec = o.resolve_z(&r.z).0;
+    Ok((
+        RealizationFit {
+            path: target.label.clone().into(),
+            spec,
+            mse6: r.cost,
+            mse6_ensemble_params: start_cost,
+        },
+        o.evaluations(),
+    ))
 }
 
 /// The budget settings of the requested model.
