@@ -1,6 +1,7 @@
 //! The `params.toml` format: one description of fiber, model and closure shared by
 //! `foamfit solve --params`, written by `foamfit fit`, and read by `foamfit prepare` to put
-//! the parameters into OpenFOAM cases.
+//! the parameters into OpenFOAM cases. How settings given on top of a file (the `solve`
+//! flags) override and complete it: [`SolveOverrides`], [`Params::from_overrides`].
 //!
 //! ```toml
 //! format = 1
@@ -48,6 +49,9 @@ use std::path::{Path, PathBuf};
 /// What `foamfit fit` records about how the parameters were obtained (`[fit]`; the typed
 /// record of the fit module).
 pub use crate::fit::record::FitRecord;
+
+mod overrides;
+pub use overrides::{ModelOverrides, OverrideError, ParamsFile, SolveOverrides, SolveSetup};
 
 /// The current format version.
 pub const FORMAT: u32 = 1;

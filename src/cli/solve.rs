@@ -3,12 +3,12 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::closure::ClosureKind;
-use foamfit::integrate::{output_grid, IntegratorOptions, Scheme, Trajectory};
+use foamfit::integrate::{output_grid, Scheme, Trajectory};
 use foamfit::kinematics::VelocityGradient;
 use foamfit::material::Equivalent;
 use foamfit::model::ModelKind;
 use foamfit::params::{
-    parse_ci_arg, ClosureParams, FiberParams, ModelParams, Params, SolverParams, FORMAT,
+    parse_ci_arg, ModelOverrides, Params, ParamsFile, SolveOverrides, SolveSetup,
 };
 use foamfit::simulation::OrientationProblem;
 use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
@@ -128,239 +128,74 @@ fn parse_finite<const N: usize>(s: &str, what: &str) -> Result<[f64; N]> {
     Ok(v)
 }
 
-/// Everything `solve` needs, after merging the parameters file and the flags.
-pub struct ResolvedSolve {
-    pub params: Params,
-    pub flow: VelocityGradient,
-    pub a0: SymTensor,
-    pub t_end: f64,
-    pub output_interval: f64,
-    pub opts: IntegratorOptions,
+/// The flags as overrides of the parameters file: the strings parsed here, the rules
+/// (what overrides what, the defaults, the checks) in [`SolveSetup::from_overrides`].
+fn overrides(args: &SolveArgs) -> Result<SolveOverrides> {
+    let ci = args
+        .ci
+        .as_deref()
+        .map(|ci| parse_ci_arg(ci).map_err(|e| anyhow::anyhow!("--ci: {e}")))
+        .transpose()?;
+    let b = args
+        .b
+        .as_deref()
+        .map(|b| parse_finite::<5>(b, "--b"))
+        .transpose()?;
+    let d = args
+        .d
+        .as_deref()
+        .map(|d| parse_finite::<3>(d, "--d"))
+        .transpose()?;
+    let velocity_gradient = args
+        .velocity_gradient
+        .as_deref()
+        .map(str::parse::<VelocityGradient>)
+        .transpose()?;
+    let a0 = args
+        .a0
+        .as_deref()
+        .map(|a| parse_finite::<6>(a, "--a0").map(SymTensor))
+        .transpose()?;
+    Ok(SolveOverrides {
+        model: ModelOverrides {
+            model: args.model,
+            ci,
+            kappa: args.kappa,
+            b,
+            d,
+            cm: args.cm,
+            omega: args.omega,
+            alpha: args.alpha,
+            beta: args.beta,
+            aspect_ratio: args.aspect_ratio,
+            equivalent: args.equivalent,
+            volume_fraction: args.volume_fraction,
+            closure: args.closure,
+        },
+        velocity_gradient,
+        shear_rate: args.shear_rate,
+        allow_compressible: args.allow_compressible,
+        a0,
+        t_end: args.t_end,
+        output_interval: args.output_interval,
+        scheme: args.scheme,
+        dt: args.dt,
+        rtol: args.rtol,
+        atol: args.atol,
+        project: args.project,
+    })
 }
 
-pub fn resolve(args: &SolveArgs) -> Result<ResolvedSolve> {
-    let file = match &args.params {
-        Some(p) => Some(Params::load(p)?),
-        None => None,
-    };
-    let params_path = args.params.clone().unwrap_or_default();
-    let from_file = |table: &str, key: &str| format!("{}: [{table}] {key}", params_path.display());
-    let model_name = match (args.model, &file) {
-        (Some(m), _) => m,
-        (None, Some(f)) => f.model.name,
-        (None, None) => bail!("--model is required (or --params FILE)"),
-    };
-    let aspect_ratio = match (args.aspect_ratio, &file) {
-        (Some(r), _) => {
-            foamfit::limits::aspect_ratio("--aspect-ratio", r).map_err(anyhow::Error::msg)?;
-            r
-        }
-        (None, Some(f)) => f.fiber.aspect_ratio,
-        (None, None) => bail!("--aspect-ratio is required (or --params FILE)"),
-    };
-    let mut fiber = file
-        .as_ref()
-        .map(|f| f.fiber.clone())
-        .unwrap_or(FiberParams {
-            aspect_ratio,
-            equivalent: Equivalent::Zhang,
-            volume_fraction: None,
-            viscosity_form: Default::default(),
-        });
-    fiber.aspect_ratio = aspect_ratio;
-    if let Some(e) = args.equivalent {
-        fiber.equivalent = e;
-    }
-    if args.volume_fraction.is_some() {
-        fiber.volume_fraction = args.volume_fraction;
-    }
-    // Model parameters: a file's values only apply if it describes the same model.
-    let same_model = file.as_ref().is_some_and(|f| f.model.name == model_name);
-    let mut model = match (&file, same_model) {
-        (Some(f), true) => f.model.clone(),
-        _ => ModelParams::named(model_name),
-    };
-    model.name = model_name;
-    if let Some(ci) = &args.ci {
-        let c = parse_ci_arg(ci).map_err(|e| anyhow::anyhow!("--ci: {e}"))?;
-        if let foamfit::params::CiParam::Value(v) = c {
-            foamfit::limits::ci("--ci", v).map_err(anyhow::Error::msg)?;
-        }
-        model.ci = Some(c);
-    }
-    if model.ci.is_none() && model_name.uses_ci() {
-        if fiber.volume_fraction.is_none() {
-            bail!(
-                "model '{model_name}' needs --ci (a number, or auto/bay/pt with --volume-fraction)"
-            );
-        }
-        model.ci = Some(parse_ci_arg("auto").map_err(|e| anyhow::anyhow!(e))?);
-    }
-    if let Some(k) = args.kappa {
-        model.kappa = Some(k);
-    }
-    if model.kappa.is_none() && model_name.uses_kappa() {
-        bail!("model '{model_name}' needs --kappa (in (0, 1])");
-    }
-    if let Some(b) = &args.b {
-        let b = parse_finite::<5>(b, "--b")?;
-        foamfit::limits::ard_b("--b", &b).map_err(anyhow::Error::msg)?;
-        model.b = Some(b);
-    }
-    if model.b.is_none() && model_name.uses_b() {
-        bail!("model '{model_name}' needs --b b1,b2,b3,b4,b5");
-    }
-    if let Some(d) = &args.d {
-        model.d = Some(parse_finite::<3>(d, "--d")?);
-    }
-    if model.d.is_none() && model_name.uses_d() {
-        bail!("model '{model_name}' needs --d D1,D2,D3");
-    }
-    if let Some(cm) = args.cm {
-        model.cm = Some(cm);
-    }
-    if model.cm.is_none() && model_name.uses_cm() {
-        bail!("model '{model_name}' needs --cm (in [0, 1])");
-    }
-    if let Some(w) = args.omega {
-        model.omega = Some(w);
-    }
-    if model.omega.is_none() && model_name.uses_omega() {
-        bail!("model '{model_name}' needs --omega (in [0, 1])");
-    }
-    if let Some(a) = args.alpha {
-        model.alpha = Some(a);
-    }
-    if let Some(b) = args.beta {
-        model.beta = Some(b);
-    }
-    let closure = ClosureParams {
-        name: args
-            .closure
-            .or(file.as_ref().map(|f| f.closure.name))
-            .unwrap_or_default(),
-    };
-    let flow = if let Some(l) = &args.velocity_gradient {
-        l.parse::<VelocityGradient>()?
-    } else if let Some(g) = args.shear_rate {
-        foamfit::limits::rate("--shear-rate", g).map_err(anyhow::Error::msg)?;
-        VelocityGradient::simple_shear(g)
-    } else if let Some(fl) = file.as_ref().and_then(|f| f.flow.as_ref()) {
-        VelocityGradient::from_rows(fl.velocity_gradient)
-    } else {
-        VelocityGradient::simple_shear(1.0)
-    };
-    let flow_source = if args.velocity_gradient.is_some() {
-        "--velocity-gradient".to_string()
-    } else {
-        from_file("flow", "velocity_gradient")
-    };
-    for (i, row) in flow.rows().iter().enumerate() {
-        for (j, &v) in row.iter().enumerate() {
-            foamfit::limits::rate(&format!("{flow_source}: L{}{}", i + 1, j + 1), v)
-                .map_err(anyhow::Error::msg)?;
-        }
-    }
-    if !args.allow_compressible {
-        flow.check_traceless()
-            .context("pass --allow-compressible to accept it")?;
-    }
-    let a0 = if let Some(a) = &args.a0 {
-        SymTensor(parse_finite::<6>(a, "--a0")?)
-    } else if let Some(i) = file.as_ref().and_then(|f| f.initial.as_ref()) {
-        SymTensor(i.a0)
-    } else {
-        SymTensor([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-    };
-    let solver = file
-        .as_ref()
-        .and_then(|f| f.solver.clone())
-        .unwrap_or_default();
-    // Where a solver setting came from, for messages: the flag, or the file and key.
-    let source = |flag: &str, given: bool, key: &str| {
-        if given {
-            flag.to_string()
-        } else {
-            from_file("solver", key)
-        }
-    };
-    let t_end = args.t_end.or(solver.t_end).context("--t-end is required")?;
-    let t_end_src = source("--t-end", args.t_end.is_some(), "t_end");
-    if !(t_end.is_finite() && t_end > 0.0) {
-        bail!("{t_end_src} must be > 0, got {t_end}");
-    }
-    let output_interval = args
-        .output_interval
-        .or(solver.output_interval)
-        .unwrap_or(t_end / 1000.0);
-    let interval_src = if args.output_interval.is_none() && solver.output_interval.is_none() {
-        format!("the default output interval (t_end/1000 of {t_end_src})")
-    } else {
-        source(
-            "--output-interval",
-            args.output_interval.is_some(),
-            "output_interval",
-        )
-    };
-    if !(output_interval.is_finite() && output_interval > 0.0) {
-        bail!("{interval_src} must be > 0, got {output_interval}");
-    }
-    foamfit::limits::output_times(t_end, output_interval, &interval_src)
-        .map_err(anyhow::Error::msg)?;
-    let defaults = IntegratorOptions::default();
-    let opts = IntegratorOptions {
-        scheme: args.scheme.or(solver.scheme).unwrap_or(defaults.scheme),
-        dt: args.dt.or(solver.dt).unwrap_or(defaults.dt),
-        rtol: args.rtol.or(solver.rtol).unwrap_or(defaults.rtol),
-        atol: args.atol.or(solver.atol).unwrap_or(defaults.atol),
-        project: args.project,
-        ..defaults
-    };
-    if !(opts.dt.is_finite() && opts.dt > 0.0) {
-        bail!(
-            "{} must be > 0, got {}",
-            source("--dt", args.dt.is_some(), "dt"),
-            opts.dt
-        );
-    }
-    for (flag, given, key, v) in [
-        ("--rtol", args.rtol.is_some(), "rtol", opts.rtol),
-        ("--atol", args.atol.is_some(), "atol", opts.atol),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("{} must be > 0, got {v}", source(flag, given, key));
-        }
-    }
-    let params = Params {
-        format: FORMAT,
-        fiber,
-        model,
-        closure,
-        flow: None,
-        initial: None,
-        solver: Some(SolverParams {
-            scheme: Some(opts.scheme),
-            t_end: Some(t_end),
-            ..Default::default()
-        }),
-        fit: None,
-    };
-    let origin = args
+/// Everything `solve` needs, after merging the parameters file and the flags.
+pub fn resolve(args: &SolveArgs) -> Result<SolveSetup> {
+    let params = args.params.as_deref().map(Params::load).transpose()?;
+    let overrides = overrides(args)?;
+    let file = args
         .params
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("command line"));
-    // Validate the merged description as if it were a file, naming the field.
-    params
-        .model_spec()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", origin.display()))?;
-    Ok(ResolvedSolve {
-        params,
-        flow,
-        a0,
-        t_end,
-        output_interval,
-        opts,
-    })
+        .as_deref()
+        .zip(params.as_ref())
+        .map(|(path, params)| ParamsFile { path, params });
+    Ok(SolveSetup::from_overrides(file, &overrides)?)
 }
 
 /// Writes a trajectory as CSV (`t,A11,A12,A13,A22,A23,A33`).
