@@ -231,6 +231,41 @@ fn dir_name(p: &Path) -> String {
 /// Runs the comparison on the last write of `case`.
 pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, CrosscheckError> {
     let record = read_record(case)?;
+    let fo = select_object(case, object)?;
+    let spec = fo.model_spec(&case.join("system").join("controlDict"))?;
+    let c_path = case.join("0").join("C");
+    let centres = read_centres(&c_path, &record)?;
+    let writes = LastWrites::read(case, &fo.field, centres.len())?;
+    let reference = Reference {
+        flow: HeleShaw {
+            flow_rate: record.flow_rate,
+            half_gap: 0.5 * record.gap,
+        },
+        spec: &spec,
+        r_inner: record.r_inner,
+        a_inlet: SymTensor(record.a_inlet),
+    };
+    let mut cells = Vec::with_capacity(centres.len());
+    let mut rhs = 0u64;
+    for k in 0..record.cells_gap {
+        let layer = LayerCells::of(&centres, &record, k, &c_path)?;
+        rhs += reference.compare(&layer, &writes, &mut cells)?;
+    }
+    Ok(DiskCheck {
+        case: case.to_path_buf(),
+        record,
+        object: fo,
+        spec,
+        time: writes.time,
+        previous_time: writes.previous_time,
+        steady_change: writes.steady_change,
+        cells,
+        rhs_evaluations: rhs,
+    })
+}
+
+/// The `fiberOrientation` object named `object`, or the first one of the controlDict.
+fn select_object(case: &Path, object: Option<&str>) -> Result<FiberObject, CrosscheckError> {
     let control = case.join("system").join("controlDict");
     let objects = read_fiber_objects(case)?;
     let fo = match object {
@@ -241,60 +276,98 @@ pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, Crossc
         None => objects
             .first()
             .ok_or_else(|| case_err(&control, "no fiberOrientation function object"))?,
-    }
-    .clone();
-    let spec = fo.model_spec(&control)?;
-    let c_path = case.join("0").join("C");
-    let centres = read_cell_centres(&c_path)?;
+    };
+    Ok(fo.clone())
+}
+
+/// The cell centres (`0/C`), as many as the record's `cells_radial x cells_gap`.
+fn read_centres(c_path: &Path, record: &DiskRecord) -> Result<Vec<[f64; 3]>, CrosscheckError> {
+    let centres = read_cell_centres(c_path)?;
     let n = centres.len();
     if n != record.cells_radial * record.cells_gap {
         return Err(case_err(
-            &c_path,
+            c_path,
             format!(
                 "{n} cell centres, {} x {} cells recorded",
                 record.cells_radial, record.cells_gap
             ),
         ));
     }
-    let dirs: Vec<PathBuf> = time_dirs(case)?
-        .into_iter()
-        .filter(|(t, _)| *t > 0.0)
-        .map(|(_, d)| d)
-        .collect();
-    let last = dirs
-        .last()
-        .ok_or_else(|| case_err(case, "no time directory after 0: run the case first"))?;
-    let time = dir_name(last);
-    let a_of = read_case_field(case, &time, &fo.field)?.rows::<6>(Some(n))?;
-    let previous_time = dirs.len().checked_sub(2).map(|k| dir_name(&dirs[k]));
-    let steady_change = match &previous_time {
-        Some(t) => {
-            let prev = read_case_field(case, t, &fo.field)?.rows::<6>(Some(n))?;
-            Some(
-                a_of.iter()
-                    .zip(&prev)
-                    .map(|(a, p)| SymTensor(*a).max_abs_diff(&SymTensor(*p)))
-                    .fold(0.0, f64::max),
-            )
-        }
-        None => None,
-    };
-    let grad_path = last.join("grad(U)");
-    let grad = if grad_path.is_file() {
-        Some(read_case_field(case, &time, "grad(U)")?.rows::<9>(Some(n))?)
-    } else {
-        None
-    };
+    Ok(centres)
+}
 
-    let flow = HeleShaw {
-        flow_rate: record.flow_rate,
-        half_gap: 0.5 * record.gap,
-    };
-    let a_inlet = SymTensor(record.a_inlet);
-    let (nr, nz) = (record.cells_radial, record.cells_gap);
-    let mut cells = Vec::with_capacity(n);
-    let mut rhs = 0u64;
-    for k in 0..nz {
+/// What the run wrote at its last time: the orientation, how much it still changed
+/// since the write before, and the velocity gradient when `grad(U)` was written.
+struct LastWrites {
+    time: String,
+    previous_time: Option<String>,
+    /// `A` per cell (OpenFOAM's xx xy xz yy yz zz).
+    a_of: Vec<[f64; 6]>,
+    /// `max |A(last) - A(previous write)|` over the cells.
+    steady_change: Option<f64>,
+    /// `fvc::grad(U)` per cell (row i: du_j/dx_i).
+    grad: Option<Vec<[f64; 9]>>,
+}
+
+impl LastWrites {
+    fn read(case: &Path, field: &str, n: usize) -> Result<LastWrites, CrosscheckError> {
+        let dirs: Vec<PathBuf> = time_dirs(case)?
+            .into_iter()
+            .filter(|(t, _)| *t > 0.0)
+            .map(|(_, d)| d)
+            .collect();
+        let last = dirs
+            .last()
+            .ok_or_else(|| case_err(case, "no time directory after 0: run the case first"))?;
+        let time = dir_name(last);
+        let a_of = read_case_field(case, &time, field)?.rows::<6>(Some(n))?;
+        let previous_time = dirs.len().checked_sub(2).map(|k| dir_name(&dirs[k]));
+        let steady_change = match &previous_time {
+            Some(t) => {
+                let prev = read_case_field(case, t, field)?.rows::<6>(Some(n))?;
+                Some(
+                    a_of.iter()
+                        .zip(&prev)
+                        .map(|(a, p)| SymTensor(*a).max_abs_diff(&SymTensor(*p)))
+                        .fold(0.0, f64::max),
+                )
+            }
+            None => None,
+        };
+        let grad = if last.join("grad(U)").is_file() {
+            Some(read_case_field(case, &time, "grad(U)")?.rows::<9>(Some(n))?)
+        } else {
+            None
+        };
+        Ok(LastWrites {
+            time,
+            previous_time,
+            a_of,
+            steady_change,
+            grad,
+        })
+    }
+}
+
+/// One layer of cells (one height x3) in blockMesh's disk order.
+struct LayerCells {
+    /// Cell indices, radially increasing.
+    idx: Vec<usize>,
+    x3: f64,
+    /// Their radii (x1).
+    r: Vec<f64>,
+}
+
+impl LayerCells {
+    /// Layer `k` of the disk's cells: `cells_radial` consecutive cells at one height, on
+    /// x2 = 0, radially increasing; anything else is not the mesh `prepare disk` wrote.
+    fn of(
+        centres: &[[f64; 3]],
+        record: &DiskRecord,
+        k: usize,
+        c_path: &Path,
+    ) -> Result<LayerCells, CrosscheckError> {
+        let nr = record.cells_radial;
         let idx: Vec<usize> = (0..nr).map(|i| i + nr * k).collect();
         let x3 = centres[idx[0]][2];
         let r: Vec<f64> = idx.iter().map(|&c| centres[c][0]).collect();
@@ -305,41 +378,59 @@ pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, Crossc
                 || (j > 0 && p[0] <= r[j - 1])
             {
                 return Err(case_err(
-                    &c_path,
+                    c_path,
                     format!(
                         "cell {c} at {p:?}: not in blockMesh's disk order (layer {k}, radial {j})"
                     ),
                 ));
             }
         }
-        let exact = streamline(
-            &flow,
-            &spec,
-            ClosureKind::Ibof5,
-            x3,
-            record.r_inner,
-            a_inlet,
-            &r,
-            |rr| flow.gradient(rr, x3),
-        )?;
-        rhs += exact.report.rhs_evaluations;
-        let discrete = match &grad {
+        Ok(LayerCells { idx, x3, r })
+    }
+}
+
+/// The streamline reference: the Hele-Shaw flow, the model (IBOF5 closure) and the inlet
+/// orientation at `r_inner`.
+struct Reference<'a> {
+    flow: HeleShaw,
+    spec: &'a ModelSpec,
+    r_inner: f64,
+    a_inlet: SymTensor,
+}
+
+impl Reference<'_> {
+    /// Integrates the layer's streamline with the exact L and, when `grad(U)` was
+    /// written, with the discrete one; appends the layer's cells to `cells`. Returns the
+    /// right-hand-side evaluations.
+    fn compare(
+        &self,
+        layer: &LayerCells,
+        writes: &LastWrites,
+        cells: &mut Vec<CellCheck>,
+    ) -> Result<u64, CrosscheckError> {
+        let (idx, x3, r) = (&layer.idx, layer.x3, &layer.r);
+        let along = |grad: &dyn Fn(f64) -> Matrix3<f64>| {
+            streamline(
+                &self.flow,
+                self.spec,
+                ClosureKind::Ibof5,
+                x3,
+                self.r_inner,
+                self.a_inlet,
+                r,
+                grad,
+            )
+        };
+        let exact = along(&|rr| self.flow.gradient(rr, x3))?;
+        let mut rhs = exact.report.rhs_evaluations;
+        let discrete = match &writes.grad {
             Some(g) => {
                 // fvc::grad(U) is du_j/dx_i (row i): L = its transpose.
                 let ls: Vec<Matrix3<f64>> = idx
                     .iter()
                     .map(|&c| Matrix3::from_row_slice(&g[c]).transpose())
                     .collect();
-                let sl = streamline(
-                    &flow,
-                    &spec,
-                    ClosureKind::Ibof5,
-                    x3,
-                    record.r_inner,
-                    a_inlet,
-                    &r,
-                    |rr| interpolate_gradient(&r, &ls, rr),
-                )?;
+                let sl = along(&|rr| interpolate_gradient(r, &ls, rr))?;
                 rhs += sl.report.rhs_evaluations;
                 Some(sl.a)
             }
@@ -350,23 +441,13 @@ pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, Crossc
                 cell: c,
                 r: r[j],
                 x3,
-                openfoam: SymTensor(a_of[c]),
+                openfoam: SymTensor(writes.a_of[c]),
                 reference: exact.a[j],
                 discrete: discrete.as_ref().map(|d| d[j]),
             });
         }
+        Ok(rhs)
     }
-    Ok(DiskCheck {
-        case: case.to_path_buf(),
-        record,
-        object: fo,
-        spec,
-        time,
-        previous_time,
-        steady_change,
-        cells,
-        rhs_evaluations: rhs,
-    })
 }
 
 #[cfg(test)]

@@ -110,128 +110,23 @@ pub fn check(case: &Path) -> Result<Sanity, PlateError> {
     ensure_post_field(case, "writeCellCentres", "C")?;
     let n = record.n_cells;
     let volumes = scalars(case, "0", "V", n)?;
-    let centres = {
-        let f = read_case_field(case, "0", "C").map_err(|e| err(case, e.to_string()))?;
-        f.rows::<3>(Some(n)).map_err(|e| err(case, e.to_string()))?
-    };
-    let alpha0 = scalars(case, "0", "alpha.melt", n)?;
-    let initial: f64 = alpha0.iter().zip(&volumes).map(|(a, v)| a * v).sum();
-    // A half or quarter model holds its share of the flow and of the cavity.
-    let fraction = record.symmetry.fraction();
-    let q = record.speed_cm3_s * 1e-6 * fraction;
-
-    let mut times: Vec<(f64, String)> = time_dirs(case)
-        .map_err(|e| err(case, e.to_string()))?
-        .into_iter()
-        .filter(|(t, _)| *t > 0.0)
-        .filter_map(|(t, p)| p.file_name().map(|s| (t, s.to_string_lossy().into_owned())))
-        .collect();
-    if times.is_empty() {
-        // A decomposed case that was not reconstructed.
-        times = time_dirs(&case.join("processor0"))
-            .map_err(|e| err(case, e.to_string()))?
-            .into_iter()
-            .filter(|(t, _)| *t > 0.0)
-            .filter_map(|(t, p)| p.file_name().map(|s| (t, s.to_string_lossy().into_owned())))
-            .collect();
-    }
+    let centres = rows::<3>(case, "0", "C", n)?;
+    let initial = melt_volume(&scalars(case, "0", "alpha.melt", n)?, &volumes);
+    let times = written_times(case)?;
     let Some((_, latest)) = times.last().cloned() else {
         return Err(err(case, "no time directory after 0: has the case run?"));
     };
-
-    let mut volume = Vec::new();
-    for (t, name) in &times {
-        let nominal = q * t / (record.cavity_volume * fraction);
-        if nominal >= 0.97 {
-            continue;
-        }
-        let alpha = scalars(case, name, "alpha.melt", n)?;
-        let melt: f64 = alpha.iter().zip(&volumes).map(|(a, v)| a * v).sum();
-        let injected = initial + q * t;
-        volume.push(VolumePoint {
-            time: *t,
-            melt_volume: melt,
-            injected,
-            rel_error: (melt - injected) / (q * t),
-            nominal_fill: nominal,
-        });
-    }
+    let volume = volume_balance(case, &record, &times, &volumes, initial)?;
 
     let alpha = scalars(case, &latest, "alpha.melt", n)?;
     // The cavity is x3 <= sprue length (mesh units m); the nozzle starts above it.
     let z_top = record_sprue_top(case)?;
-    let (mut va, mut vt) = (0.0, 0.0);
-    for ((a, v), c) in alpha.iter().zip(&volumes).zip(&centres) {
-        if c[2] <= z_top {
-            va += a * v;
-            vt += v;
-        }
-    }
-    let fill_cavity = if vt > 0.0 { va / vt } else { 0.0 };
-
-    let mut fill_ct = Vec::new();
-    for (name, pts) in &record.sets {
-        if !name.starts_with("CT") {
-            continue;
-        }
-        let (x, y) = (pts[0][0], pts[0][1]);
-        // Cells whose centre lies within half the local cell size of the line: take the
-        // closest column of centres in x1-x2.
-        let d2 = |c: &[f64; 3]| (c[0] - x).powi(2) + (c[1] - y).powi(2);
-        let best = centres.iter().map(d2).fold(f64::INFINITY, f64::min);
-        let (mut s, mut k) = (0.0, 0usize);
-        for (c, a) in centres.iter().zip(&alpha) {
-            if c[2] <= 0.0 && d2(c) <= best * (1.0 + 1e-9) + 1e-18 {
-                s += a;
-                k += 1;
-            }
-        }
-        if k == 0 {
-            return Err(err(case, format!("no cells under {name}")));
-        }
-        fill_ct.push((name.clone(), s / k as f64));
-    }
-
-    let a = {
-        let f = read_case_field(case, &latest, "A").map_err(|e| err(case, e.to_string()))?;
-        f.rows::<6>(Some(n)).map_err(|e| err(case, e.to_string()))?
-    };
-    let mut trace_error: f64 = 0.0;
-    let mut min_eigenvalue = f64::INFINITY;
-    for r in &a {
-        if r.iter().any(|x| !x.is_finite()) {
-            return Err(err(case, format!("non-finite A at time {latest}")));
-        }
-        let t = SymTensor(*r);
-        trace_error = trace_error.max((t.trace() - 1.0).abs());
-        min_eigenvalue = min_eigenvalue.min(t.min_eigenvalue());
-    }
-    let melt_range = |name: &str| -> Result<Option<(f64, f64)>, PlateError> {
-        if !has_field(case, &latest, name) {
-            return Ok(None);
-        }
-        let v = scalars(case, &latest, name, n)?;
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for (x, a) in v.iter().zip(&alpha) {
-            if *a > 0.5 {
-                lo = lo.min(*x);
-                hi = hi.max(*x);
-            }
-        }
-        Ok(Some((lo, hi)))
-    };
-    let temperature = melt_range("T")?;
-    let cure = melt_range("cure")?;
-    let max_pressure = if has_field(case, &latest, "p") {
-        Some(
-            scalars(case, &latest, "p", n)?
-                .into_iter()
-                .fold(f64::NEG_INFINITY, f64::max),
-        )
-    } else {
-        None
-    };
+    let fill_cavity = cavity_fill(&alpha, &volumes, &centres, z_top);
+    let fill_ct = fill_at_ct_lines(case, &record.sets, &centres, &alpha)?;
+    let (trace_error, min_eigenvalue) = orientation_bounds(case, &latest, n)?;
+    let temperature = melt_range(case, &latest, "T", n, &alpha)?;
+    let cure = melt_range(case, &latest, "cure", n, &alpha)?;
+    let max_pressure = max_pressure(case, &latest, n)?;
     Ok(Sanity {
         case: case.to_path_buf(),
         time: latest,
@@ -245,6 +140,175 @@ pub fn check(case: &Path) -> Result<Sanity, PlateError> {
         cure,
         max_pressure,
     })
+}
+
+/// The `N`-component rows of a field, one per cell.
+fn rows<const N: usize>(
+    case: &Path,
+    time: &str,
+    name: &str,
+    n: usize,
+) -> Result<Vec<[f64; N]>, PlateError> {
+    let f = read_case_field(case, time, name).map_err(|e| err(case, e.to_string()))?;
+    f.rows::<N>(Some(n)).map_err(|e| err(case, e.to_string()))
+}
+
+/// The write times after 0, ascending, with their directory names: the case's, or
+/// `processor0`'s for a decomposed case that was not reconstructed.
+fn written_times(case: &Path) -> Result<Vec<(f64, String)>, PlateError> {
+    let after_zero = |dir: &Path| -> Result<Vec<(f64, String)>, PlateError> {
+        Ok(time_dirs(dir)
+            .map_err(|e| err(case, e.to_string()))?
+            .into_iter()
+            .filter(|(t, _)| *t > 0.0)
+            .filter_map(|(t, p)| p.file_name().map(|s| (t, s.to_string_lossy().into_owned())))
+            .collect())
+    };
+    let times = after_zero(case)?;
+    if times.is_empty() {
+        return after_zero(&case.join("processor0"));
+    }
+    Ok(times)
+}
+
+/// The melt volume against the injected one at every write time whose nominal fill is
+/// below 0.97 (later the melt reaches the vents and leaves the domain); `initial` is the
+/// melt volume at t = 0.
+fn volume_balance(
+    case: &Path,
+    record: &PlateRecord,
+    times: &[(f64, String)],
+    volumes: &[f64],
+    initial: f64,
+) -> Result<Vec<VolumePoint>, PlateError> {
+    let n = record.n_cells;
+    // A half or quarter model holds its share of the flow and of the cavity.
+    let fraction = record.symmetry.fraction();
+    let q = record.speed_cm3_s * 1e-6 * fraction;
+    let mut volume = Vec::new();
+    for (t, name) in times {
+        let nominal = q * t / (record.cavity_volume * fraction);
+        if nominal >= 0.97 {
+            continue;
+        }
+        let melt = melt_volume(&scalars(case, name, "alpha.melt", n)?, volumes);
+        let injected = initial + q * t;
+        volume.push(VolumePoint {
+            time: *t,
+            melt_volume: melt,
+            injected,
+            rel_error: (melt - injected) / (q * t),
+            nominal_fill: nominal,
+        });
+    }
+    Ok(volume)
+}
+
+/// sum(alpha V): the melt volume, m^3.
+fn melt_volume(alpha: &[f64], volumes: &[f64]) -> f64 {
+    alpha.iter().zip(volumes).map(|(a, v)| a * v).sum()
+}
+
+/// The melt fraction of the cells with centres at x3 <= `z_top` (sprue and plate),
+/// volume-weighted; 0 without such cells.
+fn cavity_fill(alpha: &[f64], volumes: &[f64], centres: &[[f64; 3]], z_top: f64) -> f64 {
+    let (mut va, mut vt) = (0.0, 0.0);
+    for ((a, v), c) in alpha.iter().zip(volumes).zip(centres) {
+        if c[2] <= z_top {
+            va += a * v;
+            vt += v;
+        }
+    }
+    if vt > 0.0 {
+        va / vt
+    } else {
+        0.0
+    }
+}
+
+/// The mean melt fraction under each CT line (the sample sets named `CT...`): the plate
+/// cells (x3 <= 0) of the column of centres closest to the line in x1-x2, i.e. within
+/// half the local cell size.
+fn fill_at_ct_lines(
+    case: &Path,
+    sets: &[(String, Vec<[f64; 3]>)],
+    centres: &[[f64; 3]],
+    alpha: &[f64],
+) -> Result<Vec<(String, f64)>, PlateError> {
+    let mut fill_ct = Vec::new();
+    for (name, pts) in sets {
+        if !name.starts_with("CT") {
+            continue;
+        }
+        let (x, y) = (pts[0][0], pts[0][1]);
+        let d2 = |c: &[f64; 3]| (c[0] - x).powi(2) + (c[1] - y).powi(2);
+        let best = centres.iter().map(d2).fold(f64::INFINITY, f64::min);
+        let (mut s, mut k) = (0.0, 0usize);
+        for (c, a) in centres.iter().zip(alpha) {
+            if c[2] <= 0.0 && d2(c) <= best * (1.0 + 1e-9) + 1e-18 {
+                s += a;
+                k += 1;
+            }
+        }
+        if k == 0 {
+            return Err(err(case, format!("no cells under {name}")));
+        }
+        fill_ct.push((name.clone(), s / k as f64));
+    }
+    Ok(fill_ct)
+}
+
+/// max |tr A - 1| and the smallest eigenvalue of A over all cells at `time`; a
+/// non-finite component is an error.
+fn orientation_bounds(case: &Path, time: &str, n: usize) -> Result<(f64, f64), PlateError> {
+    let a = rows::<6>(case, time, "A", n)?;
+    let mut trace_error: f64 = 0.0;
+    let mut min_eigenvalue = f64::INFINITY;
+    for r in &a {
+        if r.iter().any(|x| !x.is_finite()) {
+            return Err(err(case, format!("non-finite A at time {time}")));
+        }
+        let t = SymTensor(*r);
+        trace_error = trace_error.max((t.trace() - 1.0).abs());
+        min_eigenvalue = min_eigenvalue.min(t.min_eigenvalue());
+    }
+    Ok((trace_error, min_eigenvalue))
+}
+
+/// The range of field `name` in the melt (alpha > 0.5) at `time`; `None` when the run
+/// did not write it.
+fn melt_range(
+    case: &Path,
+    time: &str,
+    name: &str,
+    n: usize,
+    alpha: &[f64],
+) -> Result<Option<(f64, f64)>, PlateError> {
+    if !has_field(case, time, name) {
+        return Ok(None);
+    }
+    let v = scalars(case, time, name, n)?;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for (x, a) in v.iter().zip(alpha) {
+        if *a > 0.5 {
+            lo = lo.min(*x);
+            hi = hi.max(*x);
+        }
+    }
+    Ok(Some((lo, hi)))
+}
+
+/// The largest pressure at `time`; `None` when the run did not write `p`.
+fn max_pressure(case: &Path, time: &str, n: usize) -> Result<Option<f64>, PlateError> {
+    if !has_field(case, time, "p") {
+        return Ok(None);
+    }
+    Ok(Some(
+        scalars(case, time, "p", n)?
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max),
+    ))
 }
 
 /// The sprue's top (x3 of the nozzle end, m) from the case's scene copy.

@@ -32,32 +32,93 @@ pub(super) fn block_mesh_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
 /// (coupled `A` and the passive fields) and `thermosetEnergy` function objects, and the
 /// sample sets.
 pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
-    let (case, lib, sets) = (s.case, &s.lib, &s.sets);
-    let (spec, passive_specs) = (&s.spec, &s.passive_specs);
-    let (end_time, write_interval, fill_time) = (s.end_time, s.write_interval, s.fill_time);
-    let (rho, implicit_factor) = (s.rho, s.implicit_factor);
-    // v1912 reads `sets` as a list: ( name { ... } name { ... } ).
-    let mut sets_text = String::from("(\n");
-    for (name, pts) in sets {
-        sets_text.push_str(&format!(
-            "            {name}\n            {{\n                type    cloud;\n                axis    xyz;\n                points\n                (\n"
-        ));
-        for p in pts {
-            sets_text.push_str(&format!(
-                "                    ({:e} {:e} {:e})\n",
-                p[0], p[1], p[2]
-            ));
-        }
-        sets_text.push_str("                );\n            }\n");
+    let control = Dict::new()
+        .entry("application", Value::word(SOLVER))
+        .comment("The plugin, at the top level so the fvOption type is known.")
+        .entry("libs", Value::list([Value::string(s.lib.clone())]))
+        .blank();
+    let control = run_control(s)
+        .append_to(control)
+        .entry("adjustTimeStep", Value::word("yes"))
+        .comment(
+            "Creeping flow (Re ~ 1e-3): momentum is implicit and converged by the outer\n\
+             iterations, so the flow Courant number may exceed 1; the interface Courant\n\
+             number bounds MULES (semi-implicit: MULESCorr yes).",
+        )
+        .entry("maxCo", MAX_CO)
+        .entry("maxAlphaCo", MAX_ALPHA_CO)
+        .entry("maxDeltaT", s.fill_time / 200.0)
+        .blank()
+        .comment(
+            "Time per part of the solver in <time>/uniform/profiling (scripts/plate-profile.sh).",
+        )
+        .sub("profiling", profiling())
+        .blank()
+        .sub("functions", function_objects(s));
+    write(
+        dictionary("controlDict", "system", control),
+        &out.join("system/controlDict"),
+    )?;
+
+    Ok(())
+}
+
+/// The time control: continued from the latest time, ascii output at every
+/// `write_interval` of adjustable run time.
+fn run_control(s: &Setup) -> RunControl {
+    RunControl {
+        continue_from_latest: true,
+        end_time: s.end_time,
+        end_note: None,
+        delta_t: 1e-5,
+        delta_t_note: None,
+        write_control: "adjustableRunTime",
+        write_interval: Value::from(s.write_interval),
+        purge_write: 0,
+        write_format: "ascii",
+        write_precision: 10,
+        compress: false,
+        time_precision: 8,
     }
-    sets_text.push_str("        )");
-    let fiber_fo =
-        |spec: &ModelSpec, field: &str| {
-            let mut object = FiberOrientation::new(vec![lib.clone()], field, *spec);
-            object.projection = true;
-            object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
-            object.max_courant = Some(MAX_ORIENTATION_COURANT);
-            object.to_dict().before(
+}
+
+/// `profiling`: the time per part of the solver, without the machine information.
+fn profiling() -> Dict {
+    Dict::new()
+        .entry("active", Value::word("true"))
+        .entry("cpuInfo", Value::word("false"))
+        .entry("memInfo", Value::word("false"))
+        .entry("sysInfo", Value::word("false"))
+}
+
+/// `functions`: the coupled orientation (`A`), the passive ones (`A_<name>`, same flow,
+/// not fed back: the flow sees only `A`), the energy equation of a thermal case, and the
+/// sample sets.
+fn function_objects(s: &Setup) -> Dict {
+    let mut functions =
+        Dict::new().sub("fiberOrientation1", fiber_orientation(&s.lib, &s.spec, "A"));
+    for (field, spec) in &s.passive_specs {
+        functions.push_sub(
+            format!("fiberOrientation_{field}"),
+            fiber_orientation(&s.lib, spec, field),
+        );
+    }
+    if let Some(energy) = thermoset_energy(s) {
+        functions.push_sub("thermosetEnergy1", energy);
+    }
+    functions.sub("samples", samples(s))
+}
+
+/// One `fiberOrientation` function object: projected, RK4 sub-steps bounded in strain
+/// and in orientation Courant number (why: the comments it writes).
+fn fiber_orientation(lib: &str, spec: &ModelSpec, field: &str) -> Dict {
+    let mut object = FiberOrientation::new(vec![lib.to_string()], field, *spec);
+    object.projection = true;
+    object.max_strain_per_substep = Some(MAX_STRAIN_PER_SUBSTEP);
+    object.max_courant = Some(MAX_ORIENTATION_COURANT);
+    object
+        .to_dict()
+        .before(
             "maxStrainPerSubstep",
             Dict::new().comment(
                 "|L| dt reaches 0.5..3 at the flow's Courant-limited step: one Euler step\n\
@@ -74,111 +135,83 @@ pub(super) fn control_dict(s: &Setup, out: &Path) -> Result<(), PlateError> {
                  flow frozen (without: up to 0.035 off in A at CT1).",
             ),
         )
-        };
-    let mut functions = Dict::new().sub("fiberOrientation1", fiber_fo(spec, "A"));
-    for (field, s) in passive_specs {
-        // Same flow, orientation not fed back (the flow sees only A).
-        functions.push_sub(format!("fiberOrientation_{field}"), fiber_fo(s, field));
-    }
-    if let Some(th) = &case.thermal {
-        let energy = ThermosetEnergy {
-            libs: vec![lib.clone()],
-            phase: Some("alpha.melt".into()),
-            implicit_factor,
-            viscous_heating: true,
-            melt: PhaseThermal {
-                rho,
-                cp: th.specific_heat,
-                lambda: th.conductivity,
-            },
-            air: Some(PhaseThermal {
-                rho: th.air.density,
-                cp: th.air.specific_heat,
-                lambda: th.air.conductivity,
-            }),
-            cure: th.cure,
-        };
-        functions.push_sub(
-            "thermosetEnergy1",
-            energy.to_dict().before(
-                "implicitFactor",
-                Dict::new().comment("= the castroMacosko and anisotropicViscosity implicitFactor"),
-            ),
-        );
-    }
+}
+
+/// `thermosetEnergy` of a thermal case (none when isothermal): melt and air properties,
+/// cure, viscous heating, the solver's implicit factor.
+fn thermoset_energy(s: &Setup) -> Option<Dict> {
+    let th = s.case.thermal.as_ref()?;
+    let energy = ThermosetEnergy {
+        libs: vec![s.lib.clone()],
+        phase: Some("alpha.melt".into()),
+        implicit_factor: s.implicit_factor,
+        viscous_heating: true,
+        melt: PhaseThermal {
+            rho: s.rho,
+            cp: th.specific_heat,
+            lambda: th.conductivity,
+        },
+        air: Some(PhaseThermal {
+            rho: th.air.density,
+            cp: th.air.specific_heat,
+            lambda: th.air.conductivity,
+        }),
+        cure: th.cure,
+    };
+    Some(energy.to_dict().before(
+        "implicitFactor",
+        Dict::new().comment("= the castroMacosko and anisotropicViscosity implicitFactor"),
+    ))
+}
+
+/// `samples`: the sampled fields at the sample sets' points, at every write.
+fn samples(s: &Setup) -> Dict {
+    Dict::new()
+        .entry("type", Value::word("sets"))
+        .entry("libs", Value::list([Value::string("libsampling.so")]))
+        .entry("writeControl", Value::word("writeTime"))
+        .entry("interpolationScheme", Value::word("cellPoint"))
+        .entry("setFormat", Value::word("raw"))
+        .entry("fields", Value::list(sampled_fields(s)))
+        .entry("sets", Value::Raw(sample_sets_text(&s.sets)))
+}
+
+/// The sampled fields: `A`, `alpha.melt`, `U`, the passive orientations, and `T` and
+/// `cure` of a thermal case.
+fn sampled_fields(s: &Setup) -> Vec<Value> {
     let mut sampled = vec![
         Value::word("A"),
         Value::word("alpha.melt"),
         Value::word("U"),
     ];
-    for (field, _) in passive_specs {
+    for (field, _) in &s.passive_specs {
         sampled.push(Value::word(field.clone()));
     }
-    if case.thermal.is_some() {
+    if s.case.thermal.is_some() {
         sampled.push(Value::word("T"));
         sampled.push(Value::word("cure"));
     }
-    let functions = functions.sub(
-        "samples",
-        Dict::new()
-            .entry("type", Value::word("sets"))
-            .entry("libs", Value::list([Value::string("libsampling.so")]))
-            .entry("writeControl", Value::word("writeTime"))
-            .entry("interpolationScheme", Value::word("cellPoint"))
-            .entry("setFormat", Value::word("raw"))
-            .entry("fields", Value::list(sampled))
-            .entry("sets", Value::Raw(sets_text)),
-    );
-    let run = RunControl {
-        continue_from_latest: true,
-        end_time,
-        end_note: None,
-        delta_t: 1e-5,
-        delta_t_note: None,
-        write_control: "adjustableRunTime",
-        write_interval: Value::from(write_interval),
-        purge_write: 0,
-        write_format: "ascii",
-        write_precision: 10,
-        compress: false,
-        time_precision: 8,
-    };
-    let control = Dict::new()
-        .entry("application", Value::word(SOLVER))
-        .comment("The plugin, at the top level so the fvOption type is known.")
-        .entry("libs", Value::list([Value::string(lib.clone())]))
-        .blank();
-    let control = run
-        .append_to(control)
-        .entry("adjustTimeStep", Value::word("yes"))
-        .comment(
-            "Creeping flow (Re ~ 1e-3): momentum is implicit and converged by the outer\n\
-             iterations, so the flow Courant number may exceed 1; the interface Courant\n\
-             number bounds MULES (semi-implicit: MULESCorr yes).",
-        )
-        .entry("maxCo", MAX_CO)
-        .entry("maxAlphaCo", MAX_ALPHA_CO)
-        .entry("maxDeltaT", fill_time / 200.0)
-        .blank()
-        .comment(
-            "Time per part of the solver in <time>/uniform/profiling (scripts/plate-profile.sh).",
-        )
-        .sub(
-            "profiling",
-            Dict::new()
-                .entry("active", Value::word("true"))
-                .entry("cpuInfo", Value::word("false"))
-                .entry("memInfo", Value::word("false"))
-                .entry("sysInfo", Value::word("false")),
-        )
-        .blank()
-        .sub("functions", functions);
-    write(
-        dictionary("controlDict", "system", control),
-        &out.join("system/controlDict"),
-    )?;
+    sampled
+}
 
-    Ok(())
+/// The sample sets as v1912 reads `sets`: a list `( name { ... } name { ... } )` of
+/// point clouds.
+fn sample_sets_text(sets: &[(String, Vec<[f64; 3]>)]) -> String {
+    let mut text = String::from("(\n");
+    for (name, pts) in sets {
+        text.push_str(&format!(
+            "            {name}\n            {{\n                type    cloud;\n                axis    xyz;\n                points\n                (\n"
+        ));
+        for p in pts {
+            text.push_str(&format!(
+                "                    ({:e} {:e} {:e})\n",
+                p[0], p[1], p[2]
+            ));
+        }
+        text.push_str("                );\n            }\n");
+    }
+    text.push_str("        )");
+    text
 }
 
 /// `system/fvSchemes`.
