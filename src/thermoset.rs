@@ -63,13 +63,13 @@ fn check(
 /// momentum matrix becomes ill-conditioned.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CastroMacosko {
-    /// `B` [Pa s], pre-factor of the zero-shear viscosity, > 0.
+    /// `B` \[Pa s\], pre-factor of the zero-shear viscosity, > 0.
     pub b: f64,
-    /// `Tb` [K], temperature sensitivity of the zero-shear viscosity (finite).
+    /// `Tb` \[K\], temperature sensitivity of the zero-shear viscosity (finite).
     pub tb: f64,
     /// Power-law index `n`, in [0, 1).
     pub n: f64,
-    /// Transition shear stress `tau*` [Pa], > 0.
+    /// Transition shear stress `tau*` \[Pa\], > 0.
     pub tau_star: f64,
     /// Degree of cure at the gel point, in (0, 1].
     pub alpha_gel: f64,
@@ -77,7 +77,7 @@ pub struct CastroMacosko {
     pub c1: f64,
     /// Exponent constant `C2` (finite).
     pub c2: f64,
-    /// Cap of the viscosity [Pa s] (the numerical treatment of gelation), > 0.
+    /// Cap of the viscosity \[Pa s\] (the numerical treatment of gelation), > 0.
     pub eta_max: f64,
 }
 
@@ -120,12 +120,12 @@ impl CastroMacosko {
         Ok(())
     }
 
-    /// Zero-shear viscosity of the uncured matrix, `eta0 = B exp(Tb / T)` [Pa s].
+    /// Zero-shear viscosity of the uncured matrix, `eta0 = B exp(Tb / T)` \[Pa s\].
     pub fn eta0(&self, t: f64) -> f64 {
         self.b * (self.tb / t).exp()
     }
 
-    /// Viscosity [Pa s] at temperature `t` [K] (> 0), shear rate `gamma_dot` [1/s] (>= 0)
+    /// Viscosity \[Pa s\] at temperature `t` \[K\] (> 0), shear rate `gamma_dot` \[1/s\] (>= 0)
     /// and degree of cure `cure`, capped at `eta_max` (see the type's documentation).
     pub fn eta(&self, t: f64, gamma_dot: f64, cure: f64) -> f64 {
         if cure >= self.alpha_gel {
@@ -152,11 +152,11 @@ impl CastroMacosko {
 /// transported field) is taken as 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KamalSourour {
-    /// `A1` [1/s], >= 0.
+    /// `A1` \[1/s\], >= 0.
     pub a1: f64,
     /// `E1` [J/mol], >= 0.
     pub e1: f64,
-    /// `A2` [1/s], >= 0.
+    /// `A2` \[1/s\], >= 0.
     pub a2: f64,
     /// `E2` [J/mol], >= 0.
     pub e2: f64,
@@ -164,7 +164,7 @@ pub struct KamalSourour {
     pub m: f64,
     /// Reaction order `n`, >= 0.
     pub n: f64,
-    /// Total heat of reaction [J/kg], >= 0 (exothermic).
+    /// Total heat of reaction \[J/kg\], >= 0 (exothermic).
     pub heat_of_reaction: f64,
 }
 
@@ -186,7 +186,7 @@ impl KamalSourour {
         Ok(())
     }
 
-    /// Rate constants `(k1, k2)` [1/s] at temperature `t` [K].
+    /// Rate constants `(k1, k2)` \[1/s\] at temperature `t` \[K\].
     pub fn k(&self, t: f64) -> (f64, f64) {
         (
             self.a1 * (-self.e1 / (GAS_CONSTANT * t)).exp(),
@@ -194,7 +194,7 @@ impl KamalSourour {
         )
     }
 
-    /// Cure rate `d cure/dt` [1/s] at temperature `t` [K] (> 0) and degree of cure `cure`.
+    /// Cure rate `d cure/dt` \[1/s\] at temperature `t` \[K\] (> 0) and degree of cure `cure`.
     pub fn rate(&self, t: f64, cure: f64) -> f64 {
         let c = cure.max(0.0);
         if c >= 1.0 {

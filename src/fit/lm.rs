@@ -13,7 +13,7 @@
 //!
 //! The parameters are the physical ones scaled by a typical size (not the unit cube of
 //! the GA: its signed-log coordinates are nearly flat near 0, where `b2..b5` cross sign),
-//! and every trial point is clipped to the box of the parameter's [`Scale`]. Points the
+//! and every trial point is clipped to the box of the parameter's [`Scale`](super::Scale). Points the
 //! objective rejects (a constraint, a failed solve) are rejected steps; ARD-RSC points
 //! whose `C` is not positive semi-definite are repaired as everywhere in the fit
 //! ([`Objective::evaluate_repaired`]) and the iterate moves to the repaired point, so the

@@ -6,11 +6,11 @@
 //! * Every writer records what it wrote in [`MANIFEST`] (one relative path per line).
 //! * An existing directory is replaced only with `force`, only when it carries a manifest
 //!   and only when everything in it is either in the manifest or something OpenFOAM or
-//!   `foamfit run` produces ([`run_products`]); otherwise the replacement is refused and the
+//!   `foamfit run` produces ([`RunProducts`]); otherwise the replacement is refused and the
 //!   error names what is in the way (a user's `notes`, a `Documents/` folder, ...). The old
 //!   case is moved aside, the new one renamed into place, and only then the old one
 //!   removed.
-//! * `foamfit run`'s clean-up removes [`run_products`] only: time directories after 0,
+//! * `foamfit run`'s clean-up removes [`RunProducts`] only: time directories after 0,
 //!   `processor*`, `postProcessing/<function object>` for the controlDict's function
 //!   objects, `log.<tool>` of the tools foamfit runs, `foamfit-run.toml`, `sanity.toml`;
 //!   a user's `log.important` or `postProcessing/mine.csv` stays.

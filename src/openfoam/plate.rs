@@ -7,8 +7,8 @@
 //!   resolution presets;
 //! * [`mesh`]: the blockMesh block structure (O-grids joined to the plate blocks);
 //! * [`material`], [`presets`]: the material file and the paper's four parameter sets;
-//! * [`write_plate_case`]: the whole case directory, one function per file in [`system`],
-//!   [`constant`] and [`fields`] (`0/`).
+//! * [`write_plate_case`]: the whole case directory, one function per file in `system`,
+//!   `constant` and `fields` (`0/`).
 //!
 //! What is modelled: non-isothermal, curing filling (energy eq. 8 with viscous heating,
 //! Kamal-Sourour, Castro-Macosko; plugin parts `thermosetEnergy` and `castroMacosko`),

@@ -228,7 +228,7 @@ pub fn post_process(case: &Path, func: &str, time: &str) -> Result<(), PostProce
 const REBUILT_SOLVERS: &[&str] = &["interFoam"];
 
 /// The executable to start for an `application`: the rebuilt stock solver for those in
-/// [`REBUILT_SOLVERS`] (`$FOAMFIT_PLUGIN_DIR/bin/NAME`, else this source tree's
+/// `REBUILT_SOLVERS` (`$FOAMFIT_PLUGIN_DIR/bin/NAME`, else this source tree's
 /// build/of-plugin/bin/NAME), the name itself (found on PATH) for all others.
 pub fn solver_executable(name: &str) -> Result<String, RunError> {
     if !REBUILT_SOLVERS.contains(&name) {

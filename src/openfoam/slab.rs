@@ -18,7 +18,7 @@
 //! * `system/controlDict`: `scalarTransportFoam` (which never changes `U`; `phi` is
 //!   `fvc::flux(U)`), `n_steps` fixed steps of `dt` (default 50 of 0.02 s), written every
 //!   `write_every` steps (25: at 0.5 and 1 s), and the `fiberOrientation` function object
-//!   with the model of the parameters file ([`FiberOrientation`]; the effective aspect
+//!   with the model of the parameters file ([`FiberOrientation`](super::plugin::FiberOrientation); the effective aspect
 //!   ratio of eq. 17 when the file says `equivalent = "zhang"`), projection on;
 //! * `system/fvSchemes`, `system/fvSolution` (upwind transport of `A`, PBiCGStab to
 //!   1e-14), `system/decomposeParDict` (2 slabs along x2), `constant/transportProperties`
