@@ -336,12 +336,16 @@ pub fn run(args: CompareArgs) -> Result<()> {
         cases.push(data);
     }
     let mut rows = Vec::new();
+    // Several fields of one case (--field A_ftFitted ...) share its columns: warn once.
+    let mut warned = std::collections::HashSet::new();
     for (ct, pos) in &cts {
         for (data, label) in cases.iter().zip(&labels) {
             let at = pos.resolve(&data.scene);
             let col = extract_column(&data.centres_mm, &data.a, at, surface_for(&args, data)?)
                 .with_context(|| format!("case {}", data.case.display()))?;
-            warn_unfilled(data, &col, &pos.name());
+            if warned.insert((data.case.clone(), data.time.clone(), pos.name())) {
+                warn_unfilled(data, &col, &pos.name());
+            }
             let outside = foamfit::compare::check_ct_thickness(&col, ct)
                 .with_context(|| format!("case {} at {}", data.case.display(), pos.name()))?;
             if outside > 0 {
