@@ -11,7 +11,8 @@ use foamfit::openfoam::field::field_from_bytes;
 use foamfit::openfoam::{
     mesh_n_cells, read_case_field, read_cell_centres, read_decomposed_field, read_dict, read_field,
     read_label_list, read_scalar_field, read_symm_tensor_field, read_tensor_field,
-    read_vector_field, time_dirs, time_dirs_nonzero, FieldClass, FieldValues, FoamError, Format,
+    read_vector_field, result_times, time_dirs, time_dirs_nonzero, times_after_zero, FieldClass,
+    FieldValues, FoamError, Format,
 };
 
 const N: usize = 12; // 2 x 3 x 2 cells
@@ -514,6 +515,38 @@ fn time_directories_sorted_numerically() {
     assert_eq!(t, [1e-5, 0.5, 2.0, 10.0]);
     assert!(time_dirs(&dir.path().join("nope")).is_err());
     assert_eq!(time_dirs(&data("ascii")).unwrap().len(), 1);
+}
+
+#[test]
+fn result_times_are_after_zero_and_fall_back_to_processor0() {
+    let dir = tempfile::tempdir().unwrap();
+    for d in [
+        "0",
+        "-1",
+        "0.5",
+        "2",
+        "processor0/0",
+        "processor0/3",
+        "processor1/3",
+    ] {
+        fs::create_dir_all(dir.path().join(d)).unwrap();
+    }
+    // A serial case: its own times after 0, not processor0's.
+    let own = vec![(0.5, "0.5".to_string()), (2.0, "2".to_string())];
+    assert_eq!(times_after_zero(dir.path()).unwrap(), own);
+    assert_eq!(result_times(dir.path()).unwrap(), own);
+    // Decomposed, not reconstructed: processor0's.
+    fs::remove_dir(dir.path().join("0.5")).unwrap();
+    fs::remove_dir(dir.path().join("2")).unwrap();
+    assert!(times_after_zero(dir.path()).unwrap().is_empty());
+    assert_eq!(
+        result_times(dir.path()).unwrap(),
+        vec![(3.0, "3".to_string())]
+    );
+    // Neither: empty, not an error.
+    let bare = tempfile::tempdir().unwrap();
+    fs::create_dir(bare.path().join("0")).unwrap();
+    assert!(result_times(bare.path()).unwrap().is_empty());
 }
 
 // ---- dictionary writer ---------------------------------------------------------------

@@ -25,7 +25,7 @@ use nalgebra::{Matrix3, Matrix4, Vector4};
 use super::error::FoamError;
 use super::field::{
     mesh_n_cells, processor_dirs, read_case_field, read_cell_centres, read_dict, read_vector_field,
-    time_dirs,
+    result_times, time_dirs, times_after_zero,
 };
 use super::plugin::switch;
 use crate::closure::ClosureKind;
@@ -276,22 +276,24 @@ fn dir_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// The function object named `object`, else the first `fiberOrientation` in controlDict.
-fn pick_object(
-    control: &Path,
-    objects: &[FiberObject],
+/// The `fiberOrientation` function object of `case` named `object`, else the first one
+/// in its controlDict (the cuboid's and the disk's cross-checks pick theirs alike).
+pub(crate) fn fiber_object(
+    case: &Path,
     object: Option<&str>,
 ) -> Result<FiberObject, CrosscheckError> {
+    let control = case.join("system").join("controlDict");
+    let objects = read_fiber_objects(case)?;
     let fo = match object {
         Some(n) => objects.iter().find(|o| o.name == n).ok_or_else(|| {
             case_err(
-                control,
+                &control,
                 format!("no fiberOrientation function object '{n}'"),
             )
         })?,
-        None => objects
-            .first()
-            .ok_or_else(|| case_err(control, "no fiberOrientation function object in functions"))?,
+        None => objects.first().ok_or_else(|| {
+            case_err(&control, "no fiberOrientation function object in functions")
+        })?,
     };
     Ok(fo.clone())
 }
@@ -360,7 +362,7 @@ fn centre_cell(centres: &[[f64; 3]]) -> usize {
 
 /// The case's time directories (time, name): serial, else those of processor0 (read
 /// reconstructed); whether they are decomposed. An error without 0 or without results.
-fn result_times(case: &Path) -> Result<(Vec<(f64, String)>, bool), CrosscheckError> {
+fn times_with_initial(case: &Path) -> Result<(Vec<(f64, String)>, bool), CrosscheckError> {
     let mut dirs: Vec<(f64, String)> = time_dirs(case)?
         .into_iter()
         .map(|(t, p)| (t, dir_name(&p)))
@@ -368,11 +370,7 @@ fn result_times(case: &Path) -> Result<(Vec<(f64, String)>, bool), CrosscheckErr
     let mut decomposed = false;
     if dirs.iter().all(|(t, _)| *t <= 0.0) {
         if let Some(p0) = processor_dirs(case)?.first() {
-            let pd: Vec<(f64, String)> = time_dirs(p0)?
-                .into_iter()
-                .filter(|(t, _)| *t > 0.0)
-                .map(|(t, p)| (t, dir_name(&p)))
-                .collect();
+            let pd = times_after_zero(p0)?;
             if !pd.is_empty() {
                 decomposed = true;
                 dirs.extend(pd);
@@ -492,7 +490,7 @@ fn rust_solutions(
 /// first `fiberOrientation` in controlDict).
 pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, CrosscheckError> {
     let control = case.join("system").join("controlDict");
-    let fo = pick_object(&control, &read_fiber_objects(case)?, object)?;
+    let fo = fiber_object(case, object)?;
     let spec = fo.model_spec(&control)?;
     let dt = fixed_time_step(&control)?;
 
@@ -510,7 +508,7 @@ pub fn crosscheck(case: &Path, object: Option<&str>) -> Result<Crosscheck, Cross
         .ok_or_else(|| case_err(&case.join("0/U"), "cannot fit a velocity gradient to 0/U"))?;
     let flow = VelocityGradient::new(l);
 
-    let (dirs, decomposed) = result_times(case)?;
+    let (dirs, decomposed) = times_with_initial(case)?;
     let history = read_history(case, &dirs, dt, &fo.field, n_cells, centre)?;
     let flow_change = dirs
         .last()
@@ -573,29 +571,11 @@ impl CaseDiff {
     }
 }
 
-fn result_dirs(case: &Path) -> Result<Vec<(f64, String)>, FoamError> {
-    let mut dirs: Vec<(f64, String)> = time_dirs(case)?
-        .into_iter()
-        .filter(|(t, _)| *t > 0.0)
-        .map(|(t, p)| (t, dir_name(&p)))
-        .collect();
-    if dirs.is_empty() {
-        if let Some(p0) = processor_dirs(case)?.first() {
-            dirs = time_dirs(p0)?
-                .into_iter()
-                .filter(|(t, _)| *t > 0.0)
-                .map(|(t, p)| (t, dir_name(&p)))
-                .collect();
-        }
-    }
-    Ok(dirs)
-}
-
 /// Compares `field` of `a` and `b` cell by cell at every time directory of `a` (after 0)
 /// that `b` has too (serial or reconstructed from `processor*`).
 pub fn compare_cases(a: &Path, b: &Path, field: &str) -> Result<CaseDiff, CrosscheckError> {
-    let da = result_dirs(a)?;
-    let db = result_dirs(b)?;
+    let da = result_times(a)?;
+    let db = result_times(b)?;
     if da.is_empty() {
         return Err(case_err(a, "no time directories after 0"));
     }

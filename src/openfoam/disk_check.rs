@@ -19,9 +19,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Matrix3;
 
-use super::crosscheck::{read_fiber_objects, CrosscheckError, FiberObject};
+use super::crosscheck::{fiber_object, CrosscheckError, FiberObject};
 use super::disk::DISK_RECORD;
-use super::field::{read_case_field, read_cell_centres, read_dict, time_dirs};
+use super::field::{read_case_field, read_cell_centres, read_dict, times_after_zero};
 use crate::closure::ClosureKind;
 use crate::hele_shaw::{interpolate_gradient, streamline, HeleShaw};
 use crate::model::ModelSpec;
@@ -222,16 +222,10 @@ impl DiskCheck {
     }
 }
 
-fn dir_name(p: &Path) -> String {
-    p.file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default()
-}
-
 /// Runs the comparison on the last write of `case`.
 pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, CrosscheckError> {
     let record = read_record(case)?;
-    let fo = select_object(case, object)?;
+    let fo = fiber_object(case, object)?;
     let spec = fo.model_spec(&case.join("system").join("controlDict"))?;
     let c_path = case.join("0").join("C");
     let centres = read_centres(&c_path, &record)?;
@@ -262,22 +256,6 @@ pub fn check_disk(case: &Path, object: Option<&str>) -> Result<DiskCheck, Crossc
         cells,
         rhs_evaluations: rhs,
     })
-}
-
-/// The `fiberOrientation` object named `object`, or the first one of the controlDict.
-fn select_object(case: &Path, object: Option<&str>) -> Result<FiberObject, CrosscheckError> {
-    let control = case.join("system").join("controlDict");
-    let objects = read_fiber_objects(case)?;
-    let fo = match object {
-        Some(name) => objects
-            .iter()
-            .find(|o| o.name == name)
-            .ok_or_else(|| case_err(&control, format!("no fiberOrientation object '{name}'")))?,
-        None => objects
-            .first()
-            .ok_or_else(|| case_err(&control, "no fiberOrientation function object"))?,
-    };
-    Ok(fo.clone())
 }
 
 /// The cell centres (`0/C`), as many as the record's `cells_radial x cells_gap`.
@@ -311,17 +289,13 @@ struct LastWrites {
 
 impl LastWrites {
     fn read(case: &Path, field: &str, n: usize) -> Result<LastWrites, CrosscheckError> {
-        let dirs: Vec<PathBuf> = time_dirs(case)?
-            .into_iter()
-            .filter(|(t, _)| *t > 0.0)
-            .map(|(_, d)| d)
-            .collect();
-        let last = dirs
+        let times = times_after_zero(case)?;
+        let (_, time) = times
             .last()
+            .cloned()
             .ok_or_else(|| case_err(case, "no time directory after 0: run the case first"))?;
-        let time = dir_name(last);
         let a_of = read_case_field(case, &time, field)?.rows::<6>(Some(n))?;
-        let previous_time = dirs.len().checked_sub(2).map(|k| dir_name(&dirs[k]));
+        let previous_time = times.len().checked_sub(2).map(|k| times[k].1.clone());
         let steady_change = match &previous_time {
             Some(t) => {
                 let prev = read_case_field(case, t, field)?.rows::<6>(Some(n))?;
@@ -334,7 +308,7 @@ impl LastWrites {
             }
             None => None,
         };
-        let grad = if last.join("grad(U)").is_file() {
+        let grad = if case.join(&time).join("grad(U)").is_file() {
             Some(read_case_field(case, &time, "grad(U)")?.rows::<9>(Some(n))?)
         } else {
             None

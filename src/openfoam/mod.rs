@@ -41,7 +41,7 @@ pub use error::{FoamError, Loc};
 pub use field::{
     mesh_n_cells, processor_dirs, read_case_field, read_cell_centres, read_decomposed_field,
     read_dict, read_field, read_label_list, read_scalar_field, read_symm_tensor_field,
-    read_tensor_field, read_vector_field, time_dirs, time_dirs_nonzero, Field, FieldClass,
-    FieldValues, Geometry, Patch, ValueKind,
+    read_tensor_field, read_vector_field, result_times, time_dirs, time_dirs_nonzero,
+    times_after_zero, Field, FieldClass, FieldValues, Geometry, Patch, ValueKind,
 };
 pub use parse::{Arch, Format, Header};

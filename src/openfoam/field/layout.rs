@@ -100,6 +100,36 @@ pub fn time_dirs_nonzero(case: &Path) -> Result<Vec<(f64, PathBuf)>, FoamError> 
         .collect())
 }
 
+/// The write times after 0 in `dir` (what a run wrote; 0 holds the initial fields),
+/// ascending, with their directory names.
+pub fn times_after_zero(dir: &Path) -> Result<Vec<(f64, String)>, FoamError> {
+    Ok(time_dirs(dir)?
+        .into_iter()
+        .filter(|(t, _)| *t > 0.0)
+        .map(|(t, p)| {
+            let name = p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            (t, name)
+        })
+        .collect())
+}
+
+/// The write times after 0 of `case` ([`times_after_zero`]): the case's own, else those
+/// of its first processor directory (a decomposed case not reconstructed; every
+/// processor writes the same times).
+pub fn result_times(case: &Path) -> Result<Vec<(f64, String)>, FoamError> {
+    let times = times_after_zero(case)?;
+    if !times.is_empty() {
+        return Ok(times);
+    }
+    match processor_dirs(case)?.first() {
+        Some(p0) => times_after_zero(p0),
+        None => Ok(times),
+    }
+}
+
 /// The `processorN` directories of a decomposed case, sorted by N.
 pub fn processor_dirs(case: &Path) -> Result<Vec<PathBuf>, FoamError> {
     let mut out = Vec::new();

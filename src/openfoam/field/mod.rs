@@ -30,7 +30,10 @@ pub use files::{
     field_from_bytes, field_from_bytes_capped, mesh_size_hint, read_bytes, read_bytes_limited,
     read_dict, read_field,
 };
-pub use layout::{mesh_n_cells, processor_dirs, read_case_field, time_dirs, time_dirs_nonzero};
+pub use layout::{
+    mesh_n_cells, processor_dirs, read_case_field, result_times, time_dirs, time_dirs_nonzero,
+    times_after_zero,
+};
 
 /// One entry of a field's `boundaryField`. `name` may be a pattern such as `".*"`
 /// (quotes removed) when the file has one.

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::{PlateError, PlateRecord, RECORD_FILE};
-use crate::openfoam::field::{read_case_field, time_dirs};
+use crate::openfoam::field::{read_case_field, result_times};
 use crate::openfoam::run::post_process;
 use crate::tensor::SymTensor;
 
@@ -112,7 +112,7 @@ pub fn check(case: &Path) -> Result<Sanity, PlateError> {
     let volumes = scalars(case, "0", "V", n)?;
     let centres = rows::<3>(case, "0", "C", n)?;
     let initial = melt_volume(&scalars(case, "0", "alpha.melt", n)?, &volumes);
-    let times = written_times(case)?;
+    let times = result_times(case).map_err(|e| err(case, e.to_string()))?;
     let Some((_, latest)) = times.last().cloned() else {
         return Err(err(case, "no time directory after 0: has the case run?"));
     };
@@ -151,24 +151,6 @@ fn rows<const N: usize>(
 ) -> Result<Vec<[f64; N]>, PlateError> {
     let f = read_case_field(case, time, name).map_err(|e| err(case, e.to_string()))?;
     f.rows::<N>(Some(n)).map_err(|e| err(case, e.to_string()))
-}
-
-/// The write times after 0, ascending, with their directory names: the case's, or
-/// `processor0`'s for a decomposed case that was not reconstructed.
-fn written_times(case: &Path) -> Result<Vec<(f64, String)>, PlateError> {
-    let after_zero = |dir: &Path| -> Result<Vec<(f64, String)>, PlateError> {
-        Ok(time_dirs(dir)
-            .map_err(|e| err(case, e.to_string()))?
-            .into_iter()
-            .filter(|(t, _)| *t > 0.0)
-            .filter_map(|(t, p)| p.file_name().map(|s| (t, s.to_string_lossy().into_owned())))
-            .collect())
-    };
-    let times = after_zero(case)?;
-    if times.is_empty() {
-        return after_zero(&case.join("processor0"));
-    }
-    Ok(times)
 }
 
 /// The melt volume against the injected one at every write time whose nominal fill is
