@@ -22,7 +22,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use super::error::FoamError;
-use super::field::{read_dict, time_dirs};
+use super::field::{read_dict, times_after_zero};
 use super::plugin::{read_fiber_objects, FiberObject};
 use super::run_record::{RunRecord, RunStatus};
 
@@ -484,11 +484,8 @@ impl<'a> Recorder<'a> {
             "interrupted {}during {tool} (endTime {end} s)",
             time.map(|t| format!("at t = {t} s ")).unwrap_or_default()
         ));
-        if let Err(e) = self.record.write(self.case) {
-            return RunError::Io {
-                path: self.path.clone(),
-                source: e,
-            };
+        if let Err(e) = self.write() {
+            return e;
         }
         RunError::Interrupted {
             tool: tool.to_string(),
@@ -512,16 +509,18 @@ impl<'a> Recorder<'a> {
     }
 }
 
-/// Runs a tool other than the solver in `case` with its output in `log.<log_name>`,
-/// appended to `logs`.
+/// Runs a tool other than the solver in `case` (`progress` is told) with its output in
+/// `log.<log_name>`, appended to `logs`.
 fn run_tool(
     case: &Path,
     recorder: &mut Recorder<'_>,
     logs: &mut Vec<PathBuf>,
+    progress: &mut impl FnMut(Progress),
     tool: &str,
     args: &[&str],
     log_name: &str,
 ) -> Result<(), RunError> {
+    progress(Progress::Tool(tool.to_string()));
     let log = case.join(format!("log.{log_name}"));
     let mut cmd = openfoam_command(tool);
     cmd.args(args);
@@ -676,14 +675,8 @@ fn run_solver(
 /// field.
 fn written_times(case: &Path, fiber_objects: &[FiberObject]) -> Result<Vec<String>, RunError> {
     let mut write_times = Vec::new();
-    for (t, dir) in time_dirs(case)? {
-        if t <= 0.0 {
-            continue;
-        }
-        let name = dir
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
+    for (_, name) in times_after_zero(case)? {
+        let dir = case.join(&name);
         for fo in fiber_objects {
             let f = dir.join(&fo.field);
             let gz = dir.join(format!("{}.gz", fo.field));
@@ -719,23 +712,16 @@ pub fn run_case(
     let removed = if opts.clean { clean(case)? } else { 0 };
     let mut recorder = Recorder::new(case, &solver, opts.np);
     let mut logs = Vec::new();
-    let mut tool = |recorder: &mut Recorder<'_>, tool: &str, args: &[&str], log_name: &str| {
-        progress(Progress::Tool(tool.to_string()));
-        run_tool(case, recorder, &mut logs, tool, args, log_name)
-    };
-    tool(&mut recorder, "blockMesh", &[], "blockMesh")?;
-    tool(
-        &mut recorder,
-        "postProcess",
-        &["-func", "writeCellCentres", "-time", "0"],
-        "writeCellCentres",
-    )?;
+    let (r, l, p) = (&mut recorder, &mut logs, &mut progress);
+    run_tool(case, r, l, p, "blockMesh", &[], "blockMesh")?;
+    let centres = ["-func", "writeCellCentres", "-time", "0"];
+    run_tool(case, r, l, p, "postProcess", &centres, "writeCellCentres")?;
     if opts.np > 1 {
         if subdomains(case) != Some(opts.np) {
-            let p = case.join("system").join("decomposeParDict");
-            super::case_files::decompose_par_dict(opts.np).write(&p)?;
+            let d = case.join("system").join("decomposeParDict");
+            super::case_files::decompose_par_dict(opts.np).write(&d)?;
         }
-        tool(&mut recorder, "decomposePar", &["-force"], "decomposePar")?;
+        run_tool(case, r, l, p, "decomposePar", &["-force"], "decomposePar")?;
     }
     let (seen, log, solver_wall) = run_solver(
         case,
@@ -747,15 +733,8 @@ pub fn run_case(
     )?;
     logs.push(log.clone());
     if opts.np > 1 {
-        progress(Progress::Tool("reconstructPar".into()));
-        run_tool(
-            case,
-            &mut recorder,
-            &mut logs,
-            "reconstructPar",
-            &[],
-            "reconstructPar",
-        )?;
+        let (r, l, p) = (&mut recorder, &mut logs, &mut progress);
+        run_tool(case, r, l, p, "reconstructPar", &[], "reconstructPar")?;
     }
     seen.check_function_objects(&fiber_objects, &log)?;
     let write_times = written_times(case, &fiber_objects)?;
