@@ -122,7 +122,6 @@ impl Budget {
                 nm_restarts: 0,
                 realization_nm_iters: 10 * d as u64,
                 realization_ga: false,
-
                 ..lm
             },
             Budget::Default => BudgetSettings {
@@ -133,7 +132,6 @@ impl Budget {
                 nm_restarts: 2,
                 realization_nm_iters: 15 * d as u64,
                 realization_ga: false,
-
                 ..lm
             },
             Budget::Thorough => BudgetSettings {

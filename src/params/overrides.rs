@@ -139,10 +139,9 @@ fn validate(params: &Params, file: Option<ParamsFile>) -> Result<(), OverrideErr
 
 impl ModelOverrides {
     /// The fiber, model and closure tables: the file's, overridden and completed.
-    fn merge(
-        &self,
-        file: Option<&Params>,
-    ) -> Result<(FiberParams, ModelParams, ClosureParams), OverrideError> {
+    /// The description (not yet validated): the fiber, model and closure tables merged,
+    /// the file's `[flow]`, `[initial]` and `[solver]` kept, no `[fit]`.
+    fn merged(&self, file: Option<&Params>) -> Result<Params, OverrideError> {
         let model_name = self.model_name(file)?;
         let fiber = self.fiber(file)?;
         let model = self.model_params(file, model_name, fiber.volume_fraction)?;
@@ -152,7 +151,16 @@ impl ModelOverrides {
                 .or(file.map(|f| f.closure.name))
                 .unwrap_or_default(),
         };
-        Ok((fiber, model, closure))
+        Ok(Params {
+            format: FORMAT,
+            fiber,
+            model,
+            closure,
+            flow: file.and_then(|p| p.flow.clone()),
+            initial: file.and_then(|p| p.initial.clone()),
+            solver: file.and_then(|p| p.solver.clone()),
+            fit: None,
+        })
     }
 
     fn model_name(&self, file: Option<&Params>) -> Result<ModelKind, OverrideError> {
@@ -228,45 +236,59 @@ impl ModelOverrides {
             }
             model.ci = Some(CiParam::Correlation(CiCorrelation::Auto));
         }
-        if let Some(k) = self.kappa {
-            model.kappa = Some(k);
-        }
-        if model.kappa.is_none() && model_name.uses_kappa() {
-            return Err(OverrideError::needs(model_name, "--kappa", "(in (0, 1])"));
-        }
+        let m = model_name;
+        fill(
+            &mut model.kappa,
+            self.kappa,
+            m.uses_kappa(),
+            m,
+            "--kappa",
+            "(in (0, 1])",
+        )?;
         if let Some(b) = &self.b {
-            crate::limits::ard_b("--b", b).map_err(|m| OverrideError::invalid("--b", m))?;
-            model.b = Some(*b);
+            crate::limits::ard_b("--b", b).map_err(|e| OverrideError::invalid("--b", e))?;
         }
-        if model.b.is_none() && model_name.uses_b() {
-            return Err(OverrideError::needs(model_name, "--b", "b1,b2,b3,b4,b5"));
-        }
-        if self.d.is_some() {
-            model.d = self.d;
-        }
-        if model.d.is_none() && model_name.uses_d() {
-            return Err(OverrideError::needs(model_name, "--d", "D1,D2,D3"));
-        }
-        if self.cm.is_some() {
-            model.cm = self.cm;
-        }
-        if model.cm.is_none() && model_name.uses_cm() {
-            return Err(OverrideError::needs(model_name, "--cm", "(in [0, 1])"));
-        }
-        if self.omega.is_some() {
-            model.omega = self.omega;
-        }
-        if model.omega.is_none() && model_name.uses_omega() {
-            return Err(OverrideError::needs(model_name, "--omega", "(in [0, 1])"));
-        }
-        if self.alpha.is_some() {
-            model.alpha = self.alpha;
-        }
-        if self.beta.is_some() {
-            model.beta = self.beta;
-        }
+        fill(&mut model.b, self.b, m.uses_b(), m, "--b", "b1,b2,b3,b4,b5")?;
+        fill(&mut model.d, self.d, m.uses_d(), m, "--d", "D1,D2,D3")?;
+        fill(
+            &mut model.cm,
+            self.cm,
+            m.uses_cm(),
+            m,
+            "--cm",
+            "(in [0, 1])",
+        )?;
+        fill(
+            &mut model.omega,
+            self.omega,
+            m.uses_omega(),
+            m,
+            "--omega",
+            "(in [0, 1])",
+        )?;
+        fill(&mut model.alpha, self.alpha, false, m, "--alpha", "")?;
+        fill(&mut model.beta, self.beta, false, m, "--beta", "")?;
         Ok(model)
     }
+}
+
+/// `given` (a flag) overrides `slot` (the file's value); then a model that `needs` the
+/// value and has none is an error naming `flag` and what to give (`hint`).
+fn fill<T>(
+    slot: &mut Option<T>,
+    given: Option<T>,
+    needs: bool,
+    model: ModelKind,
+    flag: &'static str,
+    hint: &'static str,
+) -> Result<(), OverrideError> {
+    if given.is_some() {
+        *slot = given;
+    }
+    if slot.is_none() && needs {
+        return Err(OverrideError::needs(model, flag, hint));
+    }
+    Ok(())
 }
 
 impl Params {
@@ -278,18 +300,7 @@ impl Params {
         file: Option<ParamsFile>,
         overrides: &ModelOverrides,
     ) -> Result<Params, OverrideError> {
-        let (fiber, model, closure) = overrides.merge(file.map(|f| f.params))?;
-        let base = file.map(|f| f.params);
-        let params = Params {
-            format: FORMAT,
-            fiber,
-            model,
-            closure,
-            flow: base.and_then(|p| p.flow.clone()),
-            initial: base.and_then(|p| p.initial.clone()),
-            solver: base.and_then(|p| p.solver.clone()),
-            fit: None,
-        };
+        let params = overrides.merged(file.map(|f| f.params))?;
         validate(&params, file)?;
         Ok(params)
     }
@@ -317,7 +328,7 @@ impl SolveSetup {
         overrides: &SolveOverrides,
     ) -> Result<SolveSetup, OverrideError> {
         let base = file.map(|f| f.params);
-        let (fiber, model, closure) = overrides.model.merge(base)?;
+        let merged = overrides.model.merged(base)?;
         let flow = overrides.flow(file)?;
         let a0 = overrides
             .a0
@@ -328,11 +339,9 @@ impl SolveSetup {
         let solver = base.and_then(|f| f.solver.clone()).unwrap_or_default();
         let (t_end, output_interval) = overrides.times(file, &solver)?;
         let opts = overrides.integrator(file, &solver)?;
+        // What solve records: the integrated description, without the file's flow and A0
+        // (given separately) and with the scheme and t_end used.
         let params = Params {
-            format: FORMAT,
-            fiber,
-            model,
-            closure,
             flow: None,
             initial: None,
             solver: Some(SolverParams {
@@ -340,7 +349,7 @@ impl SolveSetup {
                 t_end: Some(t_end),
                 ..Default::default()
             }),
-            fit: None,
+            ..merged
         };
         validate(&params, file)?;
         Ok(SolveSetup {
