@@ -5,13 +5,13 @@
 //! Run: `cargo bench --bench orientation`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use foamfit::closure::{Closure, ClosureKind, Ibof5};
-use foamfit::integrate::{output_grid, IntegratorOptions, Scheme};
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::zhang_equivalent_aspect_ratio;
-use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::simulation::OrientationProblem;
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::closure::{Closure, ClosureKind, Ibof5};
+use foamfit::numerics::integrate::{output_grid, IntegratorOptions, Scheme};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::zhang_equivalent_aspect_ratio;
+use foamfit::numerics::model::{ModelKind, ModelSpec};
+use foamfit::numerics::simulation::OrientationProblem;
+use foamfit::numerics::tensor::SymTensor;
 
 /// The paper's Table 4 ARD-RSC parameters, fibers of r = 22.16 (Zhang, eq. 17).
 fn table4() -> ModelSpec {

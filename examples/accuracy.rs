@@ -8,13 +8,13 @@
 //! times 0, 1, ..., 300 s; cost is RHS evaluations and wall time relative to dopri5 at
 //! rtol 1e-8, all measured in this one run.
 
-use foamfit::closure::ClosureKind;
-use foamfit::integrate::{output_grid, IntegratorOptions, Scheme, Trajectory};
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::zhang_equivalent_aspect_ratio;
-use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::simulation::OrientationProblem;
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::integrate::{output_grid, IntegratorOptions, Scheme, Trajectory};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::zhang_equivalent_aspect_ratio;
+use foamfit::numerics::model::{ModelKind, ModelSpec};
+use foamfit::numerics::simulation::OrientationProblem;
+use foamfit::numerics::tensor::SymTensor;
 use std::time::Instant;
 
 fn max_err(a: &Trajectory, b: &Trajectory) -> f64 {

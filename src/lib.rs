@@ -1,45 +1,25 @@
 //! foamfit: fiber orientation models (Folgar-Tucker, RSC, ARD-RSC and more) for short-fiber
 //! composites, fitted to microscale data and coupled to OpenFOAM.
 //!
-//! One module per concept:
-//! * [`tensor`]: symmetric second-order and fourth-order tensors, eigen-decomposition;
-//! * [`kinematics`]: the velocity gradient convention `L_ij = du_i/dx_j`, `D`, `W`, shear rate;
-//! * [`closure`]: closure approximations (IBOF5, linear, quadratic, hybrid, ORW3);
-//! * [`model`]: orientation models (Jeffery, Folgar-Tucker, RSC, ARD-RSC, MRD, iARD-RPR, pARD-RPR);
-//! * [`material`]: fiber geometry, equivalent aspect ratio, C_I correlations, viscosity;
-//! * [`integrate`]: time integrators (Euler, RK4, Dormand-Prince 5(4)) with numerics reports;
-//! * [`simulation`]: one orientation solve (model, closure, flow, integrator) as `solve` runs it;
-//! * [`micro`]: microscale A_ij(t) data (the SPH realizations) and their mean;
-//! * [`fit`]: fitting C_I, kappa and b1..b5 to micro data (global search, then Nelder-Mead);
-//! * [`thermoset`]: the thermoset's cure kinetics and Castro-Macosko viscosity;
-//! * [`hele_shaw`]: the centre-gated disk's exact Hele-Shaw flow and streamline orientation;
-//! * [`compare`]: through-thickness profiles at the CT positions, MSE against CT data;
-//! * [`params`]: the `params.toml` format shared by `solve`, `fit` and the OpenFOAM cases;
-//! * [`limits`]: the sane ranges of inputs and their messages;
-//! * [`fsutil`]: atomic file writes (temporary file, then rename);
-//! * [`plot`]: PNG/SVG plots with an embedded font;
-//! * [`openfoam`]: OpenFOAM file I/O and case building;
-//! * [`vtk`]: VTK files in (other solvers' results, foamToVTK output) and out (`export`).
+//! The crate is in layers; a module uses only its own layer and the ones below it
+//! (`tests/layers.rs` checks this):
+//! 1. [`fsutil`]: atomic file writes (temporary file, then rename);
+//! 2. [`numerics`]: the orientation core (tensors, closures, models, integrators, the fit,
+//!    micro data, materials, thermoset kinetics, the Hele-Shaw disk); no file format but
+//!    its own TOML and CSV;
+//! 3. [`openfoam`]: the OpenFOAM edge: the file format ([`openfoam::format`], which knows
+//!    nothing of fiber orientation), the plugin contract ([`openfoam::plugin`]), one writer
+//!    per scene ([`openfoam::scene`]), running ([`openfoam::run`]) and checks
+//!    ([`openfoam::check`]);
+//! 4. [`results`]: comparison with CT data, VTK in and out, plots.
+//!
+//! The command line (`src/cli/`, a binary) sits on top of all four.
 
 // Index loops mirror the index notation of the equations (A_ijkl D_kl); iterator chains
 // would hide it.
 #![allow(clippy::needless_range_loop)]
 
-pub mod closure;
-pub mod compare;
-pub mod fit;
 pub mod fsutil;
-pub mod hele_shaw;
-pub mod integrate;
-pub mod kinematics;
-pub mod limits;
-pub mod material;
-pub mod micro;
-pub mod model;
+pub mod numerics;
 pub mod openfoam;
-pub mod params;
-pub mod plot;
-pub mod simulation;
-pub mod tensor;
-pub mod thermoset;
-pub mod vtk;
+pub mod results;

@@ -14,7 +14,7 @@ fn main() {
                 msg.push_str(&format!(": {cause}"));
             }
         }
-        eprintln!("{}", foamfit::limits::cut_long_words(&msg));
+        eprintln!("{}", foamfit::numerics::limits::cut_long_words(&msg));
         std::process::exit(1);
     }
 }

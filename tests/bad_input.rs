@@ -285,7 +285,7 @@ fn plate_speed_needs_a_sane_range() {
 
 #[test]
 fn partial_runs_are_recognised() {
-    use foamfit::openfoam::run_record::{partial, RunRecord, RunStatus, RUN_RECORD};
+    use foamfit::openfoam::run::record::{partial, RunRecord, RunStatus, RUN_RECORD};
     let dir = tempfile::tempdir().unwrap();
     let case = dir.path().join("slab");
     copy_dir(&repo("tests/data/compare/slab"), &case);
@@ -439,10 +439,10 @@ fn negative_numbers_are_values_then_validated() {
 #[test]
 fn csv_files_with_a_byte_order_mark_are_read() {
     let ct = format!("\u{feff}{}", slab_ct(1.0, None));
-    let p = foamfit::compare::parse_ct_csv(Path::new("bom.csv"), &ct).unwrap();
+    let p = foamfit::results::compare::parse_ct_csv(Path::new("bom.csv"), &ct).unwrap();
     assert_eq!(p.len(), 11);
     let micro = "\u{feff}t,A11,A12,A13,A22,A23,A33\n0,1,0,0,0,0,0\n1,0.9,0,0,0.1,0,0\n";
-    let m = foamfit::micro::parse_series(micro, Path::new("bom.csv")).unwrap();
+    let m = foamfit::numerics::micro::parse_series(micro, Path::new("bom.csv")).unwrap();
     assert_eq!(m.times, vec![0.0, 1.0]);
     // Through the CLI: a BOM CT file compares.
     let dir = tempfile::tempdir().unwrap();
@@ -484,7 +484,7 @@ fn long_values_are_cut_and_the_right_row_is_blamed() {
     assert!(err.len() < 600, "{} bytes", err.len());
     // A CT z that jumps to 99 mm: that row is blamed, not the next.
     let ct = "z,A11,A22\n0.1,0.5,0.3\n0.3,0.5,0.3\n99,0.5,0.3\n0.7,0.5,0.3\n";
-    let e = foamfit::compare::parse_ct_csv(Path::new("jump.csv"), ct)
+    let e = foamfit::results::compare::parse_ct_csv(Path::new("jump.csv"), ct)
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("jump.csv:4:") && e.contains("z = 99"), "{e}");
@@ -648,10 +648,10 @@ fn run_names_a_missing_application_and_records_an_interrupt() {
     let len = std::fs::metadata(&log).unwrap().len();
     std::thread::sleep(std::time::Duration::from_millis(700));
     assert_eq!(std::fs::metadata(&log).unwrap().len(), len);
-    let rec = foamfit::openfoam::run_record::RunRecord::read(&case).expect("run record");
+    let rec = foamfit::openfoam::run::record::RunRecord::read(&case).expect("run record");
     assert_eq!(
         rec.status,
-        foamfit::openfoam::run_record::RunStatus::Interrupted
+        foamfit::openfoam::run::record::RunStatus::Interrupted
     );
     let t = rec.last_time.expect("last time");
     assert!((2.5..60.0).contains(&t), "{t}");

@@ -2,7 +2,7 @@
 //! along-flow profiles, the golden OpenFOAM slab (tests/data/compare/, made by
 //! make-slab.sh) and the `compare`/`profile` CLI.
 
-use foamfit::compare::{
+use foamfit::results::compare::{
     along_flow, compare_column, extract_column, interp_linear, mse, parse_ct_csv, read_case,
     read_ct_csv, resolve_time, sample_column, synthetic_ct, CaseScene, CompareError, CtProfile,
     Layer, MeshUnit, Position, Sampling, SprueSide, Surface, TimeSel,
@@ -419,7 +419,7 @@ fn synthetic_ct_is_seeded_and_valid() {
     let c = synthetic_ct(&col, 8, 0.02, 3);
     assert_eq!(a, b);
     assert_ne!(a, c);
-    let text = foamfit::compare::ct_csv_string(&a, "SYNTHETIC");
+    let text = foamfit::results::compare::ct_csv_string(&a, "SYNTHETIC");
     assert!(text.starts_with("# SYNTHETIC\nz,A11,A22,A11_min,A11_max,A22_min,A22_max\n"));
     let back: CtProfile = parse_ct_csv(Path::new("synthetic.csv"), &text).unwrap();
     assert_eq!(back.len(), 11);
@@ -619,12 +619,12 @@ fn cli_profile_and_synthetic_generator() {
 
 #[test]
 fn scene_metadata_generic_and_plate() {
-    use foamfit::compare::read_scene;
+    use foamfit::results::compare::read_scene;
     let dir = tempfile::tempdir().unwrap();
     assert_eq!(read_scene(dir.path()).unwrap(), CaseScene::default());
     // the plate scene of `foamfit prepare plate` (a whole openfoam::plate::Scene): [sampling]
     // ct1/ct2, sprue side x3 = 0 (max)
-    let mut plate = foamfit::openfoam::plate::Scene::default();
+    let mut plate = foamfit::openfoam::scene::plate::Scene::default();
     plate.sampling.ct1 = [140.0, 0.0];
     plate.sampling.ct2 = [210.0, 5.0];
     let plate_toml = dir.path().join("scene.toml");
@@ -651,10 +651,14 @@ fn scene_metadata_generic_and_plate() {
     );
     // without scene metadata CT1/CT2 are the shipped plate scene's
     assert_eq!(
-        foamfit::compare::default_ct(),
+        foamfit::results::compare::default_ct(),
         [
-            foamfit::openfoam::plate::Scene::default().sampling.ct1,
-            foamfit::openfoam::plate::Scene::default().sampling.ct2
+            foamfit::openfoam::scene::plate::Scene::default()
+                .sampling
+                .ct1,
+            foamfit::openfoam::scene::plate::Scene::default()
+                .sampling
+                .ct2
         ]
     );
     plate.sampling.ct2 = [210.0, 5.0];

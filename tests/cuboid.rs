@@ -394,7 +394,7 @@ fn dictionaries_are_read_by_foam_dictionary() {
         .parse()
         .unwrap_or_else(|e| panic!("aspectRatio '{r}': {e}"));
     // (foamDictionary prints 6 significant digits)
-    assert!((r - foamfit::material::zhang_equivalent_aspect_ratio(22.16)).abs() < 1e-4);
+    assert!((r - foamfit::numerics::material::zhang_equivalent_aspect_ratio(22.16)).abs() < 1e-4);
     assert_eq!(
         value(
             "constant/fvOptions",

@@ -8,8 +8,8 @@
 mod common;
 
 use common::{foamfit, ok, openfoam_ready, plugin_library, repo, s};
-use foamfit::openfoam::disk::{face_fluxes, DiskSpec};
-use foamfit::openfoam::disk_check::{check_disk, CellCheck, Layer};
+use foamfit::openfoam::check::disk::{check_disk, CellCheck, Layer};
+use foamfit::openfoam::scene::disk::{face_fluxes, DiskSpec};
 use foamfit::openfoam::{read_cell_centres, read_label_list};
 use std::process::Command;
 

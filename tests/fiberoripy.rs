@@ -3,10 +3,10 @@
 //! and traceless velocity gradients. The data were written by `scripts/fiberoripy-rates.py`
 //! (fiberoripy 1.4.0); Python is not needed to run this test.
 
-use foamfit::closure::Ibof5;
-use foamfit::kinematics::VelocityGradient;
-use foamfit::model::{shape_factor, ArdRsc, FolgarTucker, OrientationModel, Rsc};
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::closure::Ibof5;
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::model::{shape_factor, ArdRsc, FolgarTucker, OrientationModel, Rsc};
+use foamfit::numerics::tensor::SymTensor;
 
 #[test]
 fn rates_match_fiberoripy() {
@@ -58,8 +58,8 @@ fn rates_match_fiberoripy() {
 /// `beta` (the RPR code is shared).
 #[test]
 fn ard_families_match_fiberoripy_with_every_closure() {
-    use foamfit::closure::ClosureKind;
-    use foamfit::model::{IardRpr, Mrd, PardRpr};
+    use foamfit::numerics::closure::ClosureKind;
+    use foamfit::numerics::model::{IardRpr, Mrd, PardRpr};
     let text = include_str!("data/fiberoripy/rates-ard-families.csv");
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header = lines.next().expect("header");

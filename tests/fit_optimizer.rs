@@ -3,16 +3,16 @@
 //! bundled SPH data, recover known ARD-RSC parameters from data the model itself made, and
 //! be deterministic for a seed. Speed is measured by `scripts/bench-fit.sh`, not here.
 
-use foamfit::closure::ClosureKind;
-use foamfit::fit::{
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::fit::{
     default_integrator, fit_ensemble, fit_target_with, Budget, FitOptions, FitSetup, NoProgress,
     Optimizer, Target,
 };
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::Equivalent;
-use foamfit::micro::{read_ensemble, MicroSeries};
-use foamfit::model::ModelKind;
-use foamfit::params::{FiberParams, Params};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::Equivalent;
+use foamfit::numerics::micro::{read_ensemble, MicroSeries};
+use foamfit::numerics::model::ModelKind;
+use foamfit::numerics::params::{FiberParams, Params};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -193,7 +193,7 @@ fn ga_lm_is_deterministic_for_a_seed() {
     let ens = read_ensemble(&files(30)).unwrap();
     let mut members: Vec<MicroSeries> = ens.members.iter().map(|m| truncated(m, 30.0)).collect();
     members.truncate(3);
-    let ens = foamfit::micro::average(members).unwrap();
+    let ens = foamfit::numerics::micro::average(members).unwrap();
     let opts = FitOptions {
         kind: ModelKind::Rsc,
         setup: sph_setup(),

@@ -4,15 +4,15 @@
 //! fits on volfrac1, volfrac10 and volfrac30 (about 11 s in release) run in release builds
 //! only (`cargo test --release --test fit_sph`); in debug they are ignored.
 
-use foamfit::closure::ClosureKind;
-use foamfit::fit::{
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::fit::{
     default_integrator, fit_ensemble, fit_target, Budget, FitOptions, FitSetup, NoProgress, Target,
 };
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::Equivalent;
-use foamfit::micro::{read_ensemble, Ensemble, MicroSeries};
-use foamfit::model::ModelKind;
-use foamfit::params::Params;
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::Equivalent;
+use foamfit::numerics::micro::{read_ensemble, Ensemble, MicroSeries};
+use foamfit::numerics::model::ModelKind;
+use foamfit::numerics::params::Params;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -96,7 +96,7 @@ fn fits_are_deterministic_for_a_seed() {
     let ens = read_ensemble(&files(30)).unwrap();
     let mut members: Vec<MicroSeries> = ens.members.iter().map(|m| truncated(m, 30.0)).collect();
     members.truncate(2);
-    let ens = foamfit::micro::average(members).unwrap();
+    let ens = foamfit::numerics::micro::average(members).unwrap();
     let opts = FitOptions {
         kind: ModelKind::FolgarTucker,
         setup: setup(),

@@ -5,12 +5,12 @@
 //! tolerances must reproduce them to 1e-10 (the fit of the two codes' roundoff and
 //! tolerance, measured: 3e-13).
 
-use foamfit::closure::ClosureKind;
-use foamfit::integrate::IntegratorOptions;
-use foamfit::kinematics::VelocityGradient;
-use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::simulation::OrientationProblem;
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::integrate::IntegratorOptions;
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::model::{ModelKind, ModelSpec};
+use foamfit::numerics::simulation::OrientationProblem;
+use foamfit::numerics::tensor::SymTensor;
 
 /// An aspect ratio whose shape factor is exactly 1 in double precision.
 const XI_ONE: f64 = 1e9;

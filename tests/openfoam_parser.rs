@@ -6,8 +6,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use foamfit::openfoam::dict::{Dict, FoamFileWriter, Value};
-use foamfit::openfoam::field::field_from_bytes;
+use foamfit::openfoam::format::dict::{Dict, FoamFileWriter, Value};
+use foamfit::openfoam::format::field::field_from_bytes;
 use foamfit::openfoam::{
     mesh_n_cells, read_case_field, read_cell_centres, read_decomposed_field, read_dict, read_field,
     read_label_list, read_scalar_field, read_symm_tensor_field, read_tensor_field,
@@ -726,7 +726,7 @@ fn parsed_fields_write_back_identically() {
     for name in ["A", "U", "T", "p", "C"] {
         let f = read_field(&field_path("binary", name)).unwrap();
         let out = dir.path().join(name);
-        foamfit::openfoam::dict::field_writer(&f)
+        foamfit::openfoam::format::dict::field_writer(&f)
             .write(&out)
             .unwrap();
         let back = read_field(&out).unwrap();

@@ -20,8 +20,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use foamfit::openfoam::field::field_from_bytes;
-use foamfit::openfoam::parse::parse_bytes;
+use foamfit::openfoam::format::field::field_from_bytes;
+use foamfit::openfoam::format::parse::parse_bytes;
 use foamfit::openfoam::{mesh_n_cells, read_field, read_label_list, read_symm_tensor_field};
 use rand::{Rng, SeedableRng};
 
@@ -343,10 +343,14 @@ fn mutated_fixtures_parse_within_the_allocation_cap() {
         let bytes = fs::read(vtk_dir.join(name)).unwrap();
         let path = Path::new(name);
         let read = |b: &[u8]| -> bool {
-            match foamfit::vtk::parse_grid(path, b) {
+            match foamfit::results::vtk::parse_grid(path, b) {
                 Ok(g) => {
-                    let c = foamfit::vtk::cell_centres(&g);
-                    let a = foamfit::vtk::orientation(&g, "A", foamfit::vtk::SymOrder::Vtk);
+                    let c = foamfit::results::vtk::cell_centres(&g);
+                    let a = foamfit::results::vtk::orientation(
+                        &g,
+                        "A",
+                        foamfit::results::vtk::SymOrder::Vtk,
+                    );
                     c.is_ok() && a.is_ok()
                 }
                 Err(_) => false,

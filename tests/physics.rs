@@ -1,13 +1,13 @@
 //! Physics tests of the orientation core: analytic solutions, published values, invariants,
 //! reductions between models, and stability at the extremes.
 
-use foamfit::closure::ClosureKind;
-use foamfit::integrate::{output_grid, IntegratorOptions, Scheme, SolveError};
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::{ci_bay, zhang_equivalent_aspect_ratio};
-use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::simulation::{OrientationProblem, ProblemError};
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::integrate::{output_grid, IntegratorOptions, Scheme, SolveError};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::{ci_bay, zhang_equivalent_aspect_ratio};
+use foamfit::numerics::model::{ModelKind, ModelSpec};
+use foamfit::numerics::simulation::{OrientationProblem, ProblemError};
+use foamfit::numerics::tensor::SymTensor;
 
 fn spec(kind: ModelKind, r: f64, ci: f64, kappa: f64, b: [f64; 5]) -> ModelSpec {
     ModelSpec {

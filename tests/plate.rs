@@ -6,7 +6,7 @@
 mod common;
 
 use common::{openfoam_dir, openfoam_ready, plugin_library};
-use foamfit::openfoam::plate::{
+use foamfit::openfoam::scene::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution,
     Scene, Symmetry,
 };
@@ -163,7 +163,7 @@ fn write_coarse_case_to_env_dir() {
 /// physical (issue 5's sanity list). About 2 minutes on 2 cores.
 #[test]
 fn quick_plate_fills_and_stays_physical() {
-    use foamfit::openfoam::plate::sanity;
+    use foamfit::openfoam::check::plate as sanity;
     use foamfit::openfoam::run::{run_case, RunOptions};
     let Some(lib) = plugin_for("quick_plate_fills_and_stays_physical") else {
         return;
@@ -330,7 +330,7 @@ fn physics_switches_write_matching_dictionaries() {
 /// viscosity (the consistent and Dinh-Armstrong forms are stiffer along the fibers).
 #[test]
 fn viscosity_form_reaches_the_fv_option() {
-    use foamfit::material::ViscosityForm;
+    use foamfit::numerics::material::ViscosityForm;
     use foamfit::openfoam::plugin::implicit_viscosity;
     let Some(lib) = plugin_for("viscosity_form_reaches_the_fv_option") else {
         return;

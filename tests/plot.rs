@@ -1,10 +1,10 @@
-//! Integration tests for `foamfit::plot`: render into a tempdir and inspect the files.
+//! Integration tests for `foamfit::results::plot`: render into a tempdir and inspect the files.
 
 use std::fs;
 use std::io::Read;
 use std::path::Path;
 
-use foamfit::plot::{
+use foamfit::results::plot::{
     bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, PlotError, Series,
 };
 
@@ -33,7 +33,7 @@ impl Image {
 }
 
 /// A minimal PNG decoder (8-bit RGB, non-interlaced) that checks signature, chunk CRCs and
-/// the scanline filters; enough to verify what `foamfit::plot` writes.
+/// the scanline filters; enough to verify what `foamfit::results::plot` writes.
 fn decode_png(bytes: &[u8]) -> Image {
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
     let mut pos = 8;

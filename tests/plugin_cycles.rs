@@ -20,11 +20,11 @@
 mod common;
 
 use common::{openfoam_ready, write_shear_cuboid};
-use foamfit::closure::ClosureKind;
-use foamfit::integrate::{IntegratorOptions, Scheme};
-use foamfit::openfoam::crosscheck::{crosscheck, largest, max_diff};
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::integrate::{IntegratorOptions, Scheme};
+use foamfit::numerics::simulation::OrientationProblem;
+use foamfit::openfoam::check::crosscheck::{crosscheck, largest, max_diff};
 use foamfit::openfoam::run::{run_case, RunOptions};
-use foamfit::simulation::OrientationProblem;
 use std::fs;
 use std::path::Path;
 

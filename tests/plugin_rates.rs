@@ -6,7 +6,7 @@
 //! evaluates it at given points; here ~200 random physical orientation states (mixtures of
 //! `p p` dyads), the degenerate states `diag(1,0,0)`, `I/3`, planar, and random traceless
 //! velocity gradients (plus simple shear, elongation, rotation and no flow) are sent through
-//! it and compared with `foamfit::closure::Ibof5` and `foamfit::model::{FolgarTucker, Rsc,
+//! it and compared with `foamfit::numerics::closure::Ibof5` and `foamfit::numerics::model::{FolgarTucker, Rsc,
 //! ArdRsc, Mrd, IardRpr, PardRpr}`.
 //!
 //! Finding the utility:
@@ -21,12 +21,12 @@
 mod common;
 
 use common::{openfoam_dir, plugin_utility};
-use foamfit::closure::{Closure, Ibof5};
-use foamfit::kinematics::VelocityGradient;
-use foamfit::model::{
+use foamfit::numerics::closure::{Closure, Ibof5};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::model::{
     shape_factor, ArdRsc, FolgarTucker, IardRpr, Mrd, OrientationModel, PardRpr, Rsc,
 };
-use foamfit::tensor::SymTensor;
+use foamfit::numerics::tensor::SymTensor;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;

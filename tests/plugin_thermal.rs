@@ -1,5 +1,5 @@
 //! The non-isothermal, curing parts of the plugin through OpenFOAM for real, against
-//! foamfit's Rust models (`foamfit::thermoset`):
+//! foamfit's Rust models (`foamfit::numerics::thermoset`):
 //!
 //! * (a) `thermosetEnergy` in a closed adiabatic box at rest (pimpleFoam, U = 0, uniform T
 //!   and cure): the cure and temperature histories against an independent fine RK4 of the
@@ -24,11 +24,11 @@
 mod common;
 
 use common::{openfoam_ready, plugin_dir};
-use foamfit::material::ViscosityForm;
-use foamfit::openfoam::dict::{Dict, FoamFileWriter};
+use foamfit::numerics::material::ViscosityForm;
+use foamfit::numerics::thermoset::{CastroMacosko, KamalSourour};
+use foamfit::openfoam::format::dict::{Dict, FoamFileWriter};
 use foamfit::openfoam::run::{openfoam_command, solver_executable};
 use foamfit::openfoam::{read_scalar_field, read_tensor_field, read_vector_field};
-use foamfit::thermoset::{CastroMacosko, KamalSourour};
 use std::fs;
 use std::path::Path;
 
@@ -1041,9 +1041,9 @@ fn viscous_heating_matches_tau_d() {
     if !openfoam_ready("thermal plugin", "viscous_heating_matches_tau_d") {
         return;
     }
-    use foamfit::closure::{Closure, Ibof5};
-    use foamfit::material::directional_viscosities;
-    use foamfit::tensor::SymTensor;
+    use foamfit::numerics::closure::{Closure, Ibof5};
+    use foamfit::numerics::material::directional_viscosities;
+    use foamfit::numerics::tensor::SymTensor;
 
     let (nu, dt, steps) = (0.1, 1e-3, 10);
     let t_end = dt * steps as f64;

@@ -10,12 +10,12 @@
 mod common;
 
 use common::{foamfit, ok, openfoam_ready, repo, s};
-use foamfit::openfoam::case::ParamsSource;
-use foamfit::openfoam::parse::{EntryValue, FoamDict, Token, TokenKind};
+use foamfit::numerics::params::Params;
+use foamfit::openfoam::format::parse::{EntryValue, FoamDict, Token, TokenKind};
 use foamfit::openfoam::plugin::{read_fiber_objects, FiberOrientation};
-use foamfit::openfoam::slab::{write_slab, FiberOverride, SlabSpec};
+use foamfit::openfoam::scene::cuboid::ParamsSource;
+use foamfit::openfoam::scene::slab::{write_slab, FiberOverride, SlabSpec};
 use foamfit::openfoam::{read_dict, read_symm_tensor_field, FieldValues};
-use foamfit::params::Params;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -127,7 +127,7 @@ fn same_dict(
             .collect()
     };
     let (ea, eb) = (keep(a), keep(b));
-    let keys = |e: &[foamfit::openfoam::parse::DictEntry]| -> Vec<String> {
+    let keys = |e: &[foamfit::openfoam::format::parse::DictEntry]| -> Vec<String> {
         e.iter().map(|e| e.key.clone()).collect()
     };
     if keys(&ea) != keys(&eb) {

@@ -9,12 +9,12 @@
 mod common;
 
 use common::{foamfit, in_ci, ok, s};
-use foamfit::compare::{
+use foamfit::openfoam::{read_cell_centres, read_symm_tensor_field};
+use foamfit::results::compare::{
     compare_column, extract_column, read_case, synthetic_ct, write_ct_csv, MeshUnit, SprueSide,
     Surface, TimeSel,
 };
-use foamfit::openfoam::{read_cell_centres, read_symm_tensor_field};
-use foamfit::vtk::{
+use foamfit::results::vtk::{
     cell_centres, read_grid, read_vtk, read_vtk_case, vertex_mean, SymOrder, VtkError,
 };
 use std::path::{Path, PathBuf};
@@ -274,7 +274,7 @@ fn cli_compare_on_foamtovtk_directories_matches_native() {
 /// `--vtk-out`: the CT points (series 0) and each case's column (series 1..) read back.
 fn check_vtk_out(vtp: &Path, ct: &Path, n_cases: usize) {
     use vtkio::model::{Attribute, DataSet, Piece};
-    let ct = foamfit::compare::read_ct_csv(ct).unwrap();
+    let ct = foamfit::results::compare::read_ct_csv(ct).unwrap();
     let vtk = vtkio::Vtk::import(vtp).unwrap();
     let DataSet::PolyData { pieces, .. } = vtk.data else {
         panic!("not poly data")

@@ -2,13 +2,15 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::compare::{
+use foamfit::fsutil::write_atomic;
+use foamfit::results::compare::{
     compare_column, extract_column, read_ct_csv, synthetic_ct, write_ct_csv, CaseData, Comparison,
     CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
 };
-use foamfit::fsutil::write_atomic;
-use foamfit::plot::{bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series};
-use foamfit::vtk::{read_any_case, SymOrder};
+use foamfit::results::plot::{
+    bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series,
+};
+use foamfit::results::vtk::{read_any_case, SymOrder};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -326,7 +328,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     for (c, field) in args.cases.iter().zip(fields(&args)?) {
         let data = read_any_case(c, &field, time, unit, !args.no_postprocess, order(&args)?)
             .with_context(|| format!("case {} field {field}", c.display()))?;
-        if let Some(why) = foamfit::openfoam::run_record::partial(c) {
+        if let Some(why) = foamfit::openfoam::run::record::partial(c) {
             eprintln!(
                 "warning: case {}: partial run: {why}; compared at t = {}",
                 c.display(),
@@ -346,7 +348,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
             if warned.insert((data.case.clone(), data.time.clone(), pos.name())) {
                 warn_unfilled(data, &col, &pos.name());
             }
-            let outside = foamfit::compare::check_ct_thickness(&col, ct)
+            let outside = foamfit::results::compare::check_ct_thickness(&col, ct)
                 .with_context(|| format!("case {} at {}", data.case.display(), pos.name()))?;
             if outside > 0 {
                 eprintln!(
@@ -382,7 +384,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         eprintln!("  wrote {}", out.display());
     }
     if let Some(out) = &args.vtk_out {
-        foamfit::vtk::write_points(out, &vtk_points(&rows, &cts, &labels, unit))?;
+        foamfit::results::vtk::write_points(out, &vtk_points(&rows, &cts, &labels, unit))?;
         eprintln!("  wrote {}", out.display());
     }
     let bar = args.bar_plot.clone().or_else(|| {
@@ -415,7 +417,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
 
 /// A VOF case (`alpha.melt` at the time read) whose column is not all melt: its A is
 /// partly that of the gas ahead of the front. Warns on stderr; silent otherwise.
-fn warn_unfilled(data: &CaseData, col: &foamfit::compare::Column, position: &str) {
+fn warn_unfilled(data: &CaseData, col: &foamfit::results::compare::Column, position: &str) {
     let Ok(f) = foamfit::openfoam::read_case_field(&data.case, &data.time, "alpha.melt") else {
         return;
     };
@@ -427,7 +429,7 @@ fn warn_unfilled(data: &CaseData, col: &foamfit::compare::Column, position: &str
         .iter()
         .map(|&i| alpha[i][0])
         .fold(f64::INFINITY, f64::min);
-    if min < foamfit::openfoam::plate::sanity::FILLED {
+    if min < foamfit::openfoam::check::plate::FILLED {
         eprintln!(
             "warning: {} at {position}, time {}: the column is not filled (min alpha.melt {min:.3}); its A is partly the gas's",
             data.case.display(),
@@ -442,7 +444,7 @@ fn vtk_points(
     cts: &[(CtProfile, Position)],
     labels: &[String],
     unit: MeshUnit,
-) -> foamfit::vtk::PointSet {
+) -> foamfit::results::vtk::PointSet {
     let to_mesh = 1.0 / unit.to_mm();
     let (mut pts, mut series, mut pos, mut z, mut a11, mut a22, mut a) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
@@ -477,12 +479,12 @@ fn vtk_points(
             }
         }
     }
-    let arr = |name: &str, n_comp: usize, values: Vec<f64>| foamfit::vtk::Array {
+    let arr = |name: &str, n_comp: usize, values: Vec<f64>| foamfit::results::vtk::Array {
         name: name.into(),
         n_comp,
         values,
     };
-    foamfit::vtk::PointSet {
+    foamfit::results::vtk::PointSet {
         points: pts,
         arrays: vec![
             arr("series", 1, series),

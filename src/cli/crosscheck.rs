@@ -3,12 +3,12 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::openfoam::crosscheck::{
+use foamfit::numerics::tensor::{SymTensor, COMPONENT_NAMES};
+use foamfit::openfoam::check::crosscheck::{
     compare_cases, crosscheck, Crosscheck, ParamsCheck, REFERENCE_RTOL,
 };
-use foamfit::openfoam::parse::EntryValue;
+use foamfit::openfoam::format::parse::EntryValue;
 use foamfit::openfoam::read_dict;
-use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -83,7 +83,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
             bail!("--tol must be a finite number >= 0, got {t}");
         }
     }
-    if foamfit::openfoam::disk_check::is_disk_case(&args.dir) {
+    if foamfit::openfoam::check::disk::is_disk_case(&args.dir) {
         return super::crosscheck_disk::run(&args);
     }
     let tol = args.tol.unwrap_or(1e-3);
@@ -148,7 +148,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
     if let Some(msg) = against_failed {
         bail!("{msg}");
     }
-    if let Some(why) = foamfit::openfoam::run_record::partial(&args.dir) {
+    if let Some(why) = foamfit::openfoam::run::record::partial(&args.dir) {
         bail!(
             "{}: partial run: {why}; max |dA| = {m:.3e} over the times present only: not OK",
             args.dir.display()
@@ -305,11 +305,11 @@ fn write_csv(path: &Path, c: &Crosscheck) -> Result<()> {
 }
 
 fn plot_fig8(path: &Path, c: &Crosscheck, visc: &str, micro: &[PathBuf]) -> Result<()> {
-    use foamfit::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
+    use foamfit::results::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
     let ensemble = if micro.is_empty() {
         None
     } else {
-        Some(foamfit::micro::read_ensemble(micro).context("--micro")?)
+        Some(foamfit::numerics::micro::read_ensemble(micro).context("--micro")?)
     };
     let comp = |v: &[SymTensor], k: usize| v.iter().map(|a| a.0[k]).collect::<Vec<_>>();
     let model = c.spec.kind.name().to_ascii_uppercase();

@@ -2,9 +2,9 @@
 
 use super::crosscheck::CrosscheckArgs;
 use anyhow::{bail, Context, Result};
-use foamfit::openfoam::disk_check::{check_disk, CellCheck, DiskCheck, Layer};
-use foamfit::plot::{plot_panels, Color, LineStyle, Panel, Series};
-use foamfit::tensor::COMPONENT_NAMES;
+use foamfit::numerics::tensor::COMPONENT_NAMES;
+use foamfit::openfoam::check::disk::{check_disk, CellCheck, DiskCheck, Layer};
+use foamfit::results::plot::{plot_panels, Color, LineStyle, Panel, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -3,9 +3,11 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::compare::{read_orientation, resolve_time, TimeSel};
-use foamfit::openfoam::mesh::read_poly_mesh;
-use foamfit::vtk::{cell_type_name, cells_from_poly_mesh, write_vtk, OutField, TensorForm};
+use foamfit::openfoam::format::mesh::read_poly_mesh;
+use foamfit::results::compare::{read_orientation, resolve_time, TimeSel};
+use foamfit::results::vtk::{
+    cell_type_name, cells_from_poly_mesh, write_vtk, OutField, TensorForm,
+};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

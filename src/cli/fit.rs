@@ -2,19 +2,19 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::closure::ClosureKind;
-use foamfit::fit::{
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::fit::{
     default_integrator, fit_ensemble, param_defs, Budget, FitOptions, FitResult, FitSetup,
     ModelFit, Optimizer, Progress,
 };
-use foamfit::integrate::Scheme;
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::Equivalent;
-use foamfit::micro::{read_ensemble, Ensemble};
-use foamfit::model::{ModelKind, ModelSpec};
-use foamfit::params::FiberParams;
-use foamfit::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
-use foamfit::tensor::COMPONENT_NAMES;
+use foamfit::numerics::integrate::Scheme;
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::Equivalent;
+use foamfit::numerics::micro::{read_ensemble, Ensemble};
+use foamfit::numerics::model::{ModelKind, ModelSpec};
+use foamfit::numerics::params::FiberParams;
+use foamfit::numerics::tensor::COMPONENT_NAMES;
+use foamfit::results::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -145,12 +145,12 @@ fn flow_from(args: &FitArgs) -> Result<VelocityGradient> {
         if !(g.is_finite() && g != 0.0) {
             bail!("--shear-rate must be finite and non-zero, got {g}");
         }
-        foamfit::limits::rate("--shear-rate", g).map_err(anyhow::Error::msg)?;
+        foamfit::numerics::limits::rate("--shear-rate", g).map_err(anyhow::Error::msg)?;
         VelocityGradient::simple_shear(g)
     };
     for (i, row) in flow.rows().iter().enumerate() {
         for (j, &v) in row.iter().enumerate() {
-            foamfit::limits::rate(&format!("--velocity-gradient L{}{}", i + 1, j + 1), v)
+            foamfit::numerics::limits::rate(&format!("--velocity-gradient L{}{}", i + 1, j + 1), v)
                 .map_err(anyhow::Error::msg)?;
         }
     }
@@ -354,10 +354,10 @@ pub fn run(args: FitArgs) -> Result<()> {
             args.model
         );
     }
-    foamfit::limits::aspect_ratio("--aspect-ratio", args.aspect_ratio)
+    foamfit::numerics::limits::aspect_ratio("--aspect-ratio", args.aspect_ratio)
         .map_err(anyhow::Error::msg)?;
     if let Some(phi) = args.volume_fraction {
-        if !(phi > 0.0 && phi < foamfit::material::PHI_MAX_HEXAGONAL) {
+        if !(phi > 0.0 && phi < foamfit::numerics::material::PHI_MAX_HEXAGONAL) {
             bail!("--volume-fraction must be in (0, pi/sqrt(12)), got {phi}");
         }
     }
@@ -398,7 +398,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         ])?;
     }
     let ens = if args.common_range {
-        foamfit::micro::read_ensemble_common(&args.data)?
+        foamfit::numerics::micro::read_ensemble_common(&args.data)?
     } else {
         read_ensemble(&args.data)?
     };

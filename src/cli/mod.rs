@@ -162,7 +162,7 @@ pub(crate) fn parse_list<T: std::str::FromStr, const N: usize>(
         anyhow::bail!(
             "{what}: expected {N} comma-separated values, got {} in '{}'",
             parts.len(),
-            foamfit::limits::quote(s)
+            foamfit::numerics::limits::quote(s)
         );
     }
     let mut out = Vec::with_capacity(N);
@@ -170,7 +170,7 @@ pub(crate) fn parse_list<T: std::str::FromStr, const N: usize>(
         let v = p.parse::<T>().map_err(|_| {
             anyhow::anyhow!(
                 "{what}: '{}' (item {}) is not a number",
-                foamfit::limits::quote(p),
+                foamfit::numerics::limits::quote(p),
                 i + 1
             )
         })?;

@@ -3,7 +3,7 @@
 use super::parse_list;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
-use foamfit::openfoam::case::{
+use foamfit::openfoam::scene::cuboid::{
     find_plugin_library, write_cuboid, CuboidSpec, ParamsSource, Viscosity, WriteFormat,
     DEFAULT_CELL_SIZE, DEFAULT_NU, SOLVER,
 };

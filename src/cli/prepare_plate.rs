@@ -2,11 +2,11 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::openfoam::plate::{
+use foamfit::numerics::params::Params;
+use foamfit::openfoam::scene::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene, Symmetry,
     PLUGIN_DIR_ENV,
 };
-use foamfit::params::Params;
 use std::path::PathBuf;
 
 /// Cell count of the paper's mesh (Sect. 3.3.2).
@@ -62,7 +62,7 @@ pub struct PlateArgs {
     /// consistent (eta11 + 3 eta_M: the Newtonian limit at phi -> 0) or dinh-armstrong
     /// (Moldflow's form); instead of --params' [fiber] viscosity_form (default printed).
     #[arg(long)]
-    pub viscosity_form: Option<foamfit::material::ViscosityForm>,
+    pub viscosity_form: Option<foamfit::numerics::material::ViscosityForm>,
     /// Isothermal run with the material's constant viscosity (no energy equation, no
     /// cure, no Castro-Macosko).
     #[arg(long)]
@@ -137,7 +137,7 @@ pub fn run(args: PlateArgs) -> Result<()> {
     if let Some(form) = args.viscosity_form {
         params.fiber.viscosity_form = form;
     }
-    foamfit::limits::speed_cm3_s("--speed", args.speed).map_err(anyhow::Error::msg)?;
+    foamfit::numerics::limits::speed_cm3_s("--speed", args.speed).map_err(anyhow::Error::msg)?;
     let mut mesh = args.resolution.spec();
     if let Some(n) = args.cells_across {
         mesh.n_thickness = n;

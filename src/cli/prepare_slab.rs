@@ -2,8 +2,8 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use foamfit::openfoam::case::{find_plugin_library, ParamsSource};
-use foamfit::openfoam::slab::{write_slab, FiberOverride, SlabSpec, SLAB_SOLVER};
+use foamfit::openfoam::scene::cuboid::{find_plugin_library, ParamsSource};
+use foamfit::openfoam::scene::slab::{write_slab, FiberOverride, SlabSpec, SLAB_SOLVER};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

@@ -2,13 +2,13 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::compare::interp_linear;
-use foamfit::compare::{
+use foamfit::fsutil::write_atomic;
+use foamfit::results::compare::interp_linear;
+use foamfit::results::compare::{
     along_flow, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel,
 };
-use foamfit::fsutil::write_atomic;
-use foamfit::plot::{plot_panels, Color, LineStyle, Panel, Series};
-use foamfit::vtk::{read_any_case, SymOrder};
+use foamfit::results::plot::{plot_panels, Color, LineStyle, Panel, Series};
+use foamfit::results::vtk::{read_any_case, SymOrder};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

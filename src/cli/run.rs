@@ -2,8 +2,8 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::openfoam::plate;
 use foamfit::openfoam::run::{run_case, Progress, RunOptions};
+use foamfit::openfoam::scene::plate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -133,7 +133,7 @@ pub fn run(args: RunArgs) -> Result<()> {
 /// partial (then the report is headed so, in both).
 fn sanity_report(dir: &std::path::Path, partial: Option<&str>) -> Result<()> {
     // The report only reports: a finished run is not failed because of it.
-    let sanity = match plate::sanity::check(dir) {
+    let sanity = match foamfit::openfoam::check::plate::check(dir) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("warning: no sanity report for {}: {e}", dir.display());

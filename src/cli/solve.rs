@@ -2,16 +2,16 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use foamfit::closure::ClosureKind;
-use foamfit::integrate::{output_grid, Scheme, Trajectory};
-use foamfit::kinematics::VelocityGradient;
-use foamfit::material::Equivalent;
-use foamfit::model::ModelKind;
-use foamfit::params::{
+use foamfit::numerics::closure::ClosureKind;
+use foamfit::numerics::integrate::{output_grid, Scheme, Trajectory};
+use foamfit::numerics::kinematics::VelocityGradient;
+use foamfit::numerics::material::Equivalent;
+use foamfit::numerics::model::ModelKind;
+use foamfit::numerics::params::{
     parse_ci_arg, ModelOverrides, Params, ParamsFile, SolveOverrides, SolveSetup,
 };
-use foamfit::simulation::OrientationProblem;
-use foamfit::tensor::{SymTensor, COMPONENT_NAMES};
+use foamfit::numerics::simulation::OrientationProblem;
+use foamfit::numerics::tensor::{SymTensor, COMPONENT_NAMES};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -279,7 +279,7 @@ pub fn run(args: SolveArgs) -> Result<()> {
 }
 
 fn plot_trajectory(path: &Path, tr: &Trajectory, label: &str) -> Result<()> {
-    use foamfit::plot::{plot_panels, Color, Panel, Series};
+    use foamfit::results::plot::{plot_panels, Color, Panel, Series};
     // All six components: in simple shear A13 and A23 stay zero, in general flows not.
     let panels: Vec<Panel> = (0..6)
         .map(|k| {

@@ -13,13 +13,13 @@
 //! reads, with its defaults, from a parsed dictionary). The keys and defaults are those of
 //! the C++ (`lookupOrDefault`/`get` in each `read`), documented in `of-plugin/README.md`.
 
-use super::dict::{Dict, Value};
-use super::error::FoamError;
-use super::field::read_dict;
-use super::parse::{EntryValue, FoamDict, TokenKind};
-use crate::material::{directional_viscosities, PipesViscosities, ViscosityForm};
-use crate::model::{ModelKind, ModelSpec};
-use crate::thermoset::{CastroMacosko, KamalSourour};
+use crate::numerics::material::{directional_viscosities, PipesViscosities, ViscosityForm};
+use crate::numerics::model::{ModelKind, ModelSpec};
+use crate::numerics::thermoset::{CastroMacosko, KamalSourour};
+use crate::openfoam::format::dict::{Dict, Value};
+use crate::openfoam::format::error::FoamError;
+use crate::openfoam::format::field::read_dict;
+use crate::openfoam::format::parse::{EntryValue, FoamDict, TokenKind};
 
 /// The plugin's model names: (kind, the name foamfit writes, every spelling the plugin
 /// accepts, lower case; `fiberOrientationModel::modelTypeFromName`).
@@ -704,10 +704,10 @@ impl ThermosetEnergy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::closure::ClosureKind;
-    use crate::openfoam::dict::FoamFileWriter;
-    use crate::openfoam::parse::parse_bytes;
-    use crate::tensor::{SymTensor, Tensor4};
+    use crate::numerics::closure::ClosureKind;
+    use crate::numerics::tensor::{SymTensor, Tensor4};
+    use crate::openfoam::format::dict::FoamFileWriter;
+    use crate::openfoam::format::parse::parse_bytes;
     use std::path::Path;
 
     fn parse(d: Dict) -> FoamDict {
@@ -823,7 +823,7 @@ mod tests {
             );
         }
 
-        let material = crate::openfoam::plate::Material::default_material();
+        let material = crate::openfoam::scene::plate::Material::default_material();
         let th = material.thermoset(Path::new("m.toml")).unwrap();
         let cm = CastroMacoskoDict {
             model: th.viscosity,

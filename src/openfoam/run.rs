@@ -13,6 +13,8 @@
 //! solver log, on a `fiberOrientation` function object (from `controlDict`) that did not
 //! execute at every step, and on a time directory without its orientation field.
 
+pub mod record;
+
 use std::fs;
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
@@ -21,10 +23,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use super::error::FoamError;
-use super::field::{read_dict, times_after_zero};
-use super::plugin::{read_fiber_objects, FiberObject};
-use super::run_record::{RunRecord, RunStatus};
+use crate::openfoam::format::error::FoamError;
+use crate::openfoam::format::field::{read_dict, times_after_zero};
+use crate::openfoam::plugin::{read_fiber_objects, FiberObject};
+use crate::openfoam::run::record::{RunRecord, RunStatus};
 
 /// Set by [`request_interrupt`] (the CLI's Ctrl-C handler): the running tool is stopped
 /// (SIGTERM, which mpirun passes on to its ranks) and [`run_case`] returns
@@ -67,7 +69,7 @@ pub enum RunError {
     #[error("{}: not an OpenFOAM case (no system/controlDict)", .0.display())]
     NotACase(PathBuf),
     #[error(transparent)]
-    CaseDir(#[from] super::case_dir::CaseDirError),
+    CaseDir(#[from] crate::openfoam::scene::case_dir::CaseDirError),
     #[error("OpenFOAM not found: {0} (install it with scripts/install-openfoam.sh)")]
     OpenFoamMissing(String),
     #[error("{}: application '{app}' is not an executable on PATH (OpenFOAM itself is installed at {}); check the name of the solver", .control.display(), .wm.display())]
@@ -131,7 +133,7 @@ pub struct RunOptions {
     pub np: usize,
     /// Remove earlier results before running: time directories after 0, `processor*`,
     /// the function objects' `postProcessing/<name>`, the tools' `log.<tool>`, the run
-    /// record and sanity report; a user's files stay ([`super::case_dir`]).
+    /// record and sanity report; a user's files stay ([`crate::openfoam::scene::case_dir`]).
     pub clean: bool,
 }
 
@@ -234,7 +236,7 @@ pub fn solver_executable(name: &str) -> Result<String, RunError> {
     if !REBUILT_SOLVERS.contains(&name) {
         return Ok(name.to_string());
     }
-    let dir = match std::env::var_os(super::case::PLUGIN_DIR_ENV) {
+    let dir = match std::env::var_os(crate::openfoam::scene::cuboid::PLUGIN_DIR_ENV) {
         Some(d) if !d.is_empty() => PathBuf::from(d),
         _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("build/of-plugin"),
     };
@@ -376,9 +378,9 @@ fn read_and_wait(
 }
 
 /// Removes results of an earlier run (only what OpenFOAM and foamfit produce:
-/// [`super::case_dir::clean_run_products`]); returns how many entries were removed.
+/// [`crate::openfoam::scene::case_dir::clean_run_products`]); returns how many entries were removed.
 fn clean(case: &Path) -> Result<usize, RunError> {
-    Ok(super::case_dir::clean_run_products(case)?.len())
+    Ok(crate::openfoam::scene::case_dir::clean_run_products(case)?.len())
 }
 
 /// A number entry of `controlDict`.
@@ -446,7 +448,7 @@ fn find_solver(case: &Path, opts: &RunOptions) -> Result<Solver, RunError> {
     })
 }
 
-/// The run record of one run of `case` ([`super::run_record`]), kept up to date as the
+/// The run record of one run of `case` ([`crate::openfoam::run::record`]), kept up to date as the
 /// run goes.
 struct Recorder<'a> {
     case: &'a Path,
@@ -458,7 +460,7 @@ impl<'a> Recorder<'a> {
     fn new(case: &'a Path, solver: &Solver, np: usize) -> Self {
         Recorder {
             case,
-            path: case.join(super::run_record::RUN_RECORD),
+            path: case.join(crate::openfoam::run::record::RUN_RECORD),
             record: RunRecord {
                 status: RunStatus::Running,
                 solver: solver.name.clone(),
@@ -499,7 +501,7 @@ impl<'a> Recorder<'a> {
     fn failed(&mut self, time: Option<f64>, error: &RunError) -> Result<(), RunError> {
         self.record.status = RunStatus::Failed;
         self.record.last_time = time;
-        self.record.message = Some(crate::limits::quote(&format!(
+        self.record.message = Some(crate::numerics::limits::quote(&format!(
             "{} failed{}: {}",
             self.record.solver,
             time.map(|t| format!(" at t = {t} s")).unwrap_or_default(),
@@ -719,7 +721,7 @@ pub fn run_case(
     if opts.np > 1 {
         if subdomains(case) != Some(opts.np) {
             let d = case.join("system").join("decomposeParDict");
-            super::case_files::decompose_par_dict(opts.np).write(&d)?;
+            crate::openfoam::scene::case_files::decompose_par_dict(opts.np).write(&d)?;
         }
         run_tool(case, r, l, p, "decomposePar", &["-force"], "decomposePar")?;
     }

@@ -1,0 +1,16 @@
+//! One case writer per scene, and what they share.
+//!
+//! * [`cuboid`], [`disk`], [`slab`], [`plate`]: the case writers (the paper's cuboid,
+//!   the centre-gated disk, the compare demo's slab, the injection-moulded plate);
+//! * [`case_files`]: what every case writer writes alike (file set and banner,
+//!   controlDict's run control, the annotated `fiberOrientation` object, fvSchemes' common
+//!   entries, the linear solvers, scalarTransportFoam's dummy scalar, decomposeParDict);
+//! * [`case_dir`]: the one policy for writing, replacing (`--force`) and cleaning a case
+//!   directory (a manifest of what foamfit wrote; nothing of a user's is removed).
+
+pub mod case_dir;
+pub mod case_files;
+pub mod cuboid;
+pub mod disk;
+pub mod plate;
+pub mod slab;
