@@ -21,10 +21,6 @@ pub const MAX_OUTPUT_TIMES: f64 = 1e6;
 pub const SPEED_RANGE_CM3_S: (f64, f64) = (1e-3, 1e5);
 /// Largest number of sample points along the flow path of one `sets` line.
 pub const MAX_FLOW_PATH_SAMPLES: f64 = 1e5;
-/// Largest decompressed size of a gzip-compressed OpenFOAM file, in bytes: an ASCII
-/// symmTensor field of 20 million cells is about 2 GB; a "gzip bomb" (a few kB that
-/// inflate to many GB) stops here instead of exhausting memory.
-pub const MAX_DECOMPRESSED_BYTES: u64 = 4 << 30;
 /// Longest value quoted in an error message, in characters.
 pub const MAX_QUOTED: usize = 80;
 

@@ -3,7 +3,7 @@
 //! `points` (`vectorField`) and `faces` (`faceList`, or `faceCompactList`) are read in
 //! ASCII only (what blockMesh writes with `writeFormat ascii`, as foamfit's cases do); a
 //! binary file is refused with the hint to convert it (`foamFormatConvert -ascii`).
-//! `owner` and `neighbour` go through [`crate::openfoam::read_label_list`] (ASCII or binary).
+//! `owner` and `neighbour` go through [`crate::openfoam::format::field::read_label_list`] (ASCII or binary).
 
 use crate::openfoam::format::error::{FoamError, Loc};
 use std::path::Path;
@@ -212,10 +212,13 @@ pub fn read_poly_mesh(case: &Path) -> Result<PolyMesh, FoamError> {
     };
     let owner_path = dir.join("owner");
     let neighbour_path = dir.join("neighbour");
-    let owner = to_usize(&owner_path, crate::openfoam::read_label_list(&owner_path)?)?;
+    let owner = to_usize(
+        &owner_path,
+        crate::openfoam::format::field::read_label_list(&owner_path)?,
+    )?;
     let neighbour = to_usize(
         &neighbour_path,
-        crate::openfoam::read_label_list(&neighbour_path)?,
+        crate::openfoam::format::field::read_label_list(&neighbour_path)?,
     )?;
     if owner.len() != faces.len() || neighbour.len() > faces.len() {
         return Err(invalid(

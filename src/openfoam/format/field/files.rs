@@ -10,10 +10,15 @@ use crate::openfoam::format::error::FoamError;
 use crate::openfoam::format::field::{field_from_parsed, Field};
 use crate::openfoam::format::parse::{self, Parsed};
 
+/// Largest decompressed size of a gzip-compressed OpenFOAM file, in bytes: an ASCII
+/// symmTensor field of 20 million cells is about 2 GB; a "gzip bomb" (a few kB that
+/// inflate to many GB) stops here instead of exhausting memory.
+pub const MAX_DECOMPRESSED_BYTES: u64 = 4 << 30;
+
 /// Reads the bytes of `path`, or of `path.gz` when `path` does not exist, decompressing
 /// gzip content (recognised by its magic bytes). Returns the path actually read.
 pub fn read_bytes(path: &Path) -> Result<(PathBuf, Vec<u8>), FoamError> {
-    read_bytes_limited(path, crate::numerics::limits::MAX_DECOMPRESSED_BYTES)
+    read_bytes_limited(path, MAX_DECOMPRESSED_BYTES)
 }
 
 /// [`read_bytes`] with gzip content refused once it inflates beyond `max_inflated` bytes
