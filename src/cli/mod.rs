@@ -7,6 +7,7 @@ mod crosscheck;
 mod crosscheck_disk;
 mod export;
 mod fit;
+mod micro;
 mod outputs;
 mod prepare;
 mod profile;
@@ -41,6 +42,7 @@ enum Command {
     Solve(solve::SolveArgs),
     /// Fit FT, RSC or ARD-RSC parameters to microscale orientation data.
     Fit(fit::FitArgs),
+    Micro(micro::MicroArgs),
     /// Compare through-thickness A11, A22 with CT profiles: MSE table and plots.
     Compare(compare::CompareArgs),
     /// A11, A22 along the flow path under the surface or in the midplane.
@@ -142,6 +144,7 @@ pub fn run() -> anyhow::Result<()> {
     match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Fit(args) => fit::run(args),
+        Command::Micro(args) => micro::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Profile(args) => profile::run(args),
         Command::Prepare(args) => prepare::run(args),

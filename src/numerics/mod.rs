@@ -13,7 +13,8 @@
 //! * [`thermoset`]: the thermoset's cure kinetics and Castro-Macosko viscosity;
 //! * [`hele_shaw`]: the centre-gated disk's exact Hele-Shaw flow and streamline orientation;
 //! * [`params`]: the `params.toml` format shared by `solve`, `fit` and the OpenFOAM cases;
-//! * [`limits`]: the sane ranges of inputs and their messages.
+//! * [`limits`]: the sane ranges of inputs and their messages;
+//! * [`sph`]: the SPH bead-chain shear box (`foamfit micro`) that makes micro data.
 
 pub mod closure;
 pub mod fit;
@@ -26,5 +27,6 @@ pub mod micro;
 pub mod model;
 pub mod params;
 pub mod simulation;
+pub mod sph;
 pub mod tensor;
 pub mod thermoset;
