@@ -12,6 +12,8 @@ use foamfit::openfoam::read_dict;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+mod disk;
+
 #[derive(Args, Debug)]
 #[command(after_long_help = CROSSCHECK_HELP)]
 pub struct CrosscheckArgs {
@@ -84,7 +86,7 @@ pub fn run(args: CrosscheckArgs) -> Result<()> {
         }
     }
     if foamfit::openfoam::check::disk::is_disk_case(&args.dir) {
-        return super::crosscheck_disk::run(&args);
+        return disk::run(&args);
     }
     let tol = args.tol.unwrap_or(1e-3);
     let c = crosscheck(&args.dir, args.object.as_deref())

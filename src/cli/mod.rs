@@ -4,7 +4,6 @@ use clap::{Parser, Subcommand};
 
 mod compare;
 mod crosscheck;
-mod crosscheck_disk;
 mod export;
 mod fit;
 mod outputs;

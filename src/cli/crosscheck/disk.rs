@@ -1,6 +1,6 @@
 //! `foamfit crosscheck` of a disk case: every cell against the streamline reference.
 
-use super::crosscheck::CrosscheckArgs;
+use super::CrosscheckArgs;
 use anyhow::{bail, Context, Result};
 use foamfit::numerics::tensor::COMPONENT_NAMES;
 use foamfit::openfoam::check::disk::{check_disk, CellCheck, DiskCheck, Layer};
