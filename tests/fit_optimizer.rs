@@ -211,7 +211,7 @@ fn ga_lm_is_deterministic_for_a_seed() {
         assert_eq!(x.per_realization, y.per_realization);
         assert_eq!(x.per_realization.len(), 3);
     }
-    // A library user gets the params.toml `foamfit fit` writes (FitResult::to_params): the
+    // A library user gets the params.toml `foamfit fit` writes (Params::from_fit): the
     // same for the same seed but for the measured wall time, and it reads back as written.
     let fiber = FiberParams {
         aspect_ratio: SPH_ASPECT_RATIO,
@@ -219,8 +219,8 @@ fn ga_lm_is_deterministic_for_a_seed() {
         volume_fraction: None,
         viscosity_form: Default::default(),
     };
-    let mut pa = a.to_params(&ens, &opts, fiber.clone());
-    let pb = b.to_params(&ens, &opts, fiber);
+    let mut pa = Params::from_fit(&a, &ens, &opts, fiber.clone());
+    let pb = Params::from_fit(&b, &ens, &opts, fiber);
     let (ra, rb) = (pa.fit.as_mut().unwrap(), pb.fit.as_ref().unwrap());
     assert_eq!((ra.mse6, ra.seed, ra.data.len()), (a.best.mse6, 11, 3));
     assert_eq!(ra.parameters["kappa"].per_realization.len(), 3);

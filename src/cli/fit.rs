@@ -12,7 +12,7 @@ use foamfit::numerics::kinematics::VelocityGradient;
 use foamfit::numerics::material::Equivalent;
 use foamfit::numerics::micro::{read_ensemble, Ensemble};
 use foamfit::numerics::model::{ModelKind, ModelSpec};
-use foamfit::numerics::params::FiberParams;
+use foamfit::numerics::params::{FiberParams, Params};
 use foamfit::numerics::tensor::COMPONENT_NAMES;
 use foamfit::results::plot::{plot_panels, Band, Color, LineStyle, Panel, Series};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -442,7 +442,8 @@ pub fn run(args: FitArgs) -> Result<()> {
     bar.0.finish_and_clear();
     let res = res?;
     print!("{}", table(&res, &ens));
-    let params = res.to_params(
+    let params = Params::from_fit(
+        &res,
         &ens,
         &opts,
         FiberParams {

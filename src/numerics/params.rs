@@ -40,14 +40,17 @@
 //! ```
 
 use crate::numerics::closure::ClosureKind;
+use crate::numerics::fit::{FitOptions, FitResult};
 use crate::numerics::integrate::Scheme;
 use crate::numerics::material::{CiCorrelation, Equivalent, ViscosityForm};
+use crate::numerics::micro::Ensemble;
 use crate::numerics::model::{ModelKind, ModelSpec};
+use crate::numerics::tensor::{project_orientation, SymTensor};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// What `foamfit fit` records about how the parameters were obtained (`[fit]`; the typed
-/// record of the fit module).
+/// record of the fit module, which sits below this format: [`Params::from_fit`]).
 pub use crate::numerics::fit::record::FitRecord;
 
 mod overrides;
@@ -429,6 +432,54 @@ impl Params {
         }
         text.push_str(&body);
         crate::fsutil::write_atomic(path, text.as_bytes())
+    }
+
+    /// The params.toml of a fit's result `fit` (fitted to `ens` with `opts`): `fiber` (the
+    /// geometric aspect ratio and its mapping, as given to the fit), the fitted model, the
+    /// closure, flow and integrator of the objective, `A0` = the first data mean (projected
+    /// onto the physical set) and `t_end` = the data span, so `foamfit solve --params`
+    /// replays the fit; and the fit's record ([`FitResult::record`]). What `foamfit fit`
+    /// writes.
+    pub fn from_fit(
+        fit: &FitResult,
+        ens: &Ensemble,
+        opts: &FitOptions,
+        fiber: FiberParams,
+    ) -> Params {
+        let setup = &opts.setup;
+        let a0 = ens
+            .mean
+            .first()
+            .map(|a| a.0)
+            .unwrap_or([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let a0 = project_orientation(&SymTensor(a0))
+            .map(|a| a.0)
+            .unwrap_or(a0);
+        let integ = &setup.integrator;
+        let dopri = integ.scheme == Scheme::Dopri5;
+        let span =
+            ens.times.last().copied().unwrap_or(0.0) - ens.times.first().copied().unwrap_or(0.0);
+        Params {
+            format: FORMAT,
+            fiber,
+            model: ModelParams::from_spec(&fit.best.spec),
+            closure: ClosureParams {
+                name: setup.closure,
+            },
+            flow: Some(FlowParams {
+                velocity_gradient: setup.flow.rows(),
+            }),
+            initial: Some(InitialParams { a0 }),
+            solver: Some(SolverParams {
+                scheme: Some(integ.scheme),
+                dt: (!dopri).then_some(integ.dt),
+                rtol: dopri.then_some(integ.rtol),
+                atol: dopri.then_some(integ.atol),
+                t_end: Some(span),
+                output_interval: None,
+            }),
+            fit: Some(fit.record(ens, opts)),
+        }
     }
 }
 

@@ -1,6 +1,6 @@
-//! What a fit records about itself in a params.toml (`[fit]`), and the params.toml of a
-//! fit ([`FitResult::to_params`]): a library user of [`crate::numerics::fit::fit_ensemble`] gets the same
-//! file `foamfit fit` writes.
+//! What a fit records about itself in a params.toml (`[fit]`, [`FitResult::record`]). The
+//! params.toml of a fit is [`crate::numerics::params::Params::from_fit`]: a library user of
+//! [`crate::numerics::fit::fit_ensemble`] gets the same file `foamfit fit` writes.
 //!
 //! The optimizer descriptions are made from the constants of the code they describe
 //! ([`global_description`], [`local_description`]), so they cannot drift from it.
@@ -18,11 +18,6 @@ use crate::numerics::fit::{param_defs, spec_values, FitOptions, FitResult, Optim
 use crate::numerics::integrate::Scheme;
 use crate::numerics::micro::Ensemble;
 use crate::numerics::model::ModelKind;
-use crate::numerics::params::{
-    ClosureParams, FiberParams, FlowParams, InitialParams, ModelParams, Params, SolverParams,
-    FORMAT,
-};
-use crate::numerics::tensor::{project_orientation, SymTensor};
 
 /// The objective, as recorded (paper Sect. 2.3; [`crate::numerics::fit::mse6_of`]).
 pub const OBJECTIVE: &str = "MSE6: mean over the data times and the components A11, A12, \
@@ -278,53 +273,12 @@ impl FitResult {
             wall_time_s: (self.seconds * 1000.0).round() / 1000.0,
         }
     }
-
-    /// The params.toml of this result: `fiber` (the geometric aspect ratio and its
-    /// mapping, as given to the fit), the fitted model, the closure, flow and integrator of
-    /// the objective, `A0` = the first data mean (projected onto the physical set) and
-    /// `t_end` = the data span, so `foamfit solve --params` replays the fit; and the
-    /// [`FitRecord`].
-    pub fn to_params(&self, ens: &Ensemble, opts: &FitOptions, fiber: FiberParams) -> Params {
-        let setup = &opts.setup;
-        let a0 = ens
-            .mean
-            .first()
-            .map(|a| a.0)
-            .unwrap_or([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-        let a0 = project_orientation(&SymTensor(a0))
-            .map(|a| a.0)
-            .unwrap_or(a0);
-        let integ = &setup.integrator;
-        let dopri = integ.scheme == Scheme::Dopri5;
-        let span =
-            ens.times.last().copied().unwrap_or(0.0) - ens.times.first().copied().unwrap_or(0.0);
-        Params {
-            format: FORMAT,
-            fiber,
-            model: ModelParams::from_spec(&self.best.spec),
-            closure: ClosureParams {
-                name: setup.closure,
-            },
-            flow: Some(FlowParams {
-                velocity_gradient: setup.flow.rows(),
-            }),
-            initial: Some(InitialParams { a0 }),
-            solver: Some(SolverParams {
-                scheme: Some(integ.scheme),
-                dt: (!dopri).then_some(integ.dt),
-                rtol: dopri.then_some(integ.rtol),
-                atol: dopri.then_some(integ.atol),
-                t_end: Some(span),
-                output_interval: None,
-            }),
-            fit: Some(self.record(ens, opts)),
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numerics::params::Params;
 
     #[test]
     fn argmin_version_is_cargo_tomls() {
