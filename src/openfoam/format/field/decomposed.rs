@@ -1,10 +1,11 @@
 //! Decomposed cases: a field reconstructed from the `processor*` directories through
-//! their cell and face addressing, like `reconstructPar`.
+//! their cell and face addressing, like `reconstructPar`, and a case's field read
+//! whether the case is serial or decomposed ([`read_case_field`]).
 
 use std::path::{Path, PathBuf};
 
 use crate::openfoam::format::error::FoamError;
-use crate::openfoam::format::field::files::{gz_path, read_dict, read_field_of_mesh};
+use crate::openfoam::format::field::files::{gz_path, read_dict, read_field, read_field_of_mesh};
 use crate::openfoam::format::field::layout::processor_dirs;
 use crate::openfoam::format::field::{read_label_list, Field, FieldValues, Patch};
 use crate::openfoam::format::parse::TokenKind;
@@ -18,6 +19,19 @@ fn proc_mesh_file(proc: &Path, time: &str, file: &str) -> PathBuf {
     } else {
         proc.join("constant").join("polyMesh").join(file)
     }
+}
+
+/// Reads field `name` at time directory `time` (e.g. `"0.5"`) of `case`: from
+/// `case/time/name` if it exists, else reconstructed from `processor*/time/name`.
+pub fn read_case_field(case: &Path, time: &str, name: &str) -> Result<Field, FoamError> {
+    let serial = case.join(time).join(name);
+    if serial.exists() || gz_path(&serial).exists() {
+        return read_field_of_mesh(&serial, case);
+    }
+    if processor_dirs(case)?.is_empty() {
+        return read_field(&serial); // the not-found error of the serial file
+    }
+    read_decomposed_field(case, time, name)
 }
 
 /// Reconstructs field `name` at `time` of a decomposed case from its `processor*`

@@ -1,15 +1,11 @@
-//! A case's layout: the mesh's cell count, the time and `processorN` directories, and
-//! reading a field of a case whether it is serial or decomposed.
+//! A case's layout: the mesh's cell count, the time and `processorN` directories.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::openfoam::format::error::{FoamError, Loc};
-use crate::openfoam::format::field::decomposed::read_decomposed_field;
-use crate::openfoam::format::field::files::{
-    gz_path, parsed_path, read_dict, read_field, read_field_of_mesh,
-};
-use crate::openfoam::format::field::{read_label_list, Field};
+use crate::openfoam::format::field::files::{parsed_path, read_dict};
+use crate::openfoam::format::field::read_label_list;
 use crate::openfoam::format::parse::TokenKind;
 
 /// Number of cells of the mesh in `case/constant/polyMesh` (from the `owner` file's
@@ -152,17 +148,4 @@ pub fn processor_dirs(case: &Path) -> Result<Vec<PathBuf>, FoamError> {
     }
     out.sort_by_key(|(n, _)| *n);
     Ok(out.into_iter().map(|(_, p)| p).collect())
-}
-
-/// Reads field `name` at time directory `time` (e.g. `"0.5"`) of `case`: from
-/// `case/time/name` if it exists, else reconstructed from `processor*/time/name`.
-pub fn read_case_field(case: &Path, time: &str, name: &str) -> Result<Field, FoamError> {
-    let serial = case.join(time).join(name);
-    if serial.exists() || gz_path(&serial).exists() {
-        return read_field_of_mesh(&serial, case);
-    }
-    if processor_dirs(case)?.is_empty() {
-        return read_field(&serial); // the not-found error of the serial file
-    }
-    read_decomposed_field(case, time, name)
 }

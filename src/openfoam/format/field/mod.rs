@@ -11,8 +11,8 @@
 //!
 //! The reader is split by what it reads: `files` (bytes, gzip, dictionaries and field
 //! files, the mesh's size bound), `layout` (a case's mesh size, time and processor
-//! directories, a field of a serial or decomposed case) and `decomposed`
-//! (reconstructing a field from the `processor*` directories); this module holds the
+//! directories) and `decomposed` (reconstructing a field from the `processor*`
+//! directories, a field of a serial or decomposed case); this module holds the
 //! field types, the interpretation of a parsed file as a field and the typed readers.
 
 mod decomposed;
@@ -26,15 +26,14 @@ use crate::openfoam::format::parse::{
     self, DictEntry, EntryValue, FoamDict, Format, Parsed, TokenKind,
 };
 pub use crate::openfoam::format::value::{FieldClass, FieldValues, Geometry, ValueKind};
-pub use decomposed::read_decomposed_field;
+pub use decomposed::{read_case_field, read_decomposed_field};
 use files::parsed_path;
 pub use files::{
     field_from_bytes, field_from_bytes_capped, mesh_size_hint, read_bytes, read_bytes_limited,
     read_dict, read_field,
 };
 pub use layout::{
-    mesh_n_cells, processor_dirs, read_case_field, result_times, time_dirs, time_dirs_nonzero,
-    times_after_zero,
+    mesh_n_cells, processor_dirs, result_times, time_dirs, time_dirs_nonzero, times_after_zero,
 };
 
 /// One entry of a field's `boundaryField`. `name` may be a pattern such as `".*"`
