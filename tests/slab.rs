@@ -13,7 +13,7 @@ use common::{foamfit, ok, openfoam_ready, repo, s};
 use foamfit::numerics::params::Params;
 use foamfit::openfoam::format::parse::{EntryValue, FoamDict, Token, TokenKind};
 use foamfit::openfoam::plugin::{read_fiber_objects, FiberOrientation};
-use foamfit::openfoam::scene::cuboid::ParamsSource;
+use foamfit::openfoam::scene::common::ParamsSource;
 use foamfit::openfoam::scene::slab::{write_slab, FiberOverride, SlabSpec};
 use foamfit::openfoam::{read_dict, read_symm_tensor_field, FieldValues};
 use std::path::{Path, PathBuf};

@@ -3,9 +3,9 @@
 use super::parse_list;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
+use foamfit::openfoam::scene::common::{find_plugin_library, ParamsSource};
 use foamfit::openfoam::scene::cuboid::{
-    find_plugin_library, write_cuboid, CuboidSpec, ParamsSource, Viscosity, WriteFormat,
-    DEFAULT_CELL_SIZE, DEFAULT_NU, SOLVER,
+    write_cuboid, CuboidSpec, Viscosity, WriteFormat, DEFAULT_CELL_SIZE, DEFAULT_NU, SOLVER,
 };
 use std::path::PathBuf;
 

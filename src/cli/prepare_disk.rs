@@ -3,7 +3,7 @@
 use super::parse_list;
 use anyhow::{Context, Result};
 use clap::Args;
-use foamfit::openfoam::scene::cuboid::{find_plugin_library, ParamsSource};
+use foamfit::openfoam::scene::common::{find_plugin_library, ParamsSource};
 use foamfit::openfoam::scene::disk::{write_disk, DiskSpec, DivScheme, DISK_SOLVER, DT_FACTOR};
 use std::path::PathBuf;
 

@@ -3,9 +3,9 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::numerics::params::Params;
+use foamfit::openfoam::scene::common::PLUGIN_DIR_ENV;
 use foamfit::openfoam::scene::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, PlateCase, Resolution, Scene, Symmetry,
-    PLUGIN_DIR_ENV,
 };
 use std::path::PathBuf;
 

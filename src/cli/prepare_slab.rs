@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use foamfit::openfoam::scene::cuboid::{find_plugin_library, ParamsSource};
+use foamfit::openfoam::scene::common::{find_plugin_library, ParamsSource};
 use foamfit::openfoam::scene::slab::{write_slab, FiberOverride, SlabSpec, SLAB_SOLVER};
 use std::path::PathBuf;
 

@@ -236,7 +236,7 @@ pub fn solver_executable(name: &str) -> Result<String, RunError> {
     if !REBUILT_SOLVERS.contains(&name) {
         return Ok(name.to_string());
     }
-    let dir = match std::env::var_os(crate::openfoam::scene::cuboid::PLUGIN_DIR_ENV) {
+    let dir = match std::env::var_os(crate::openfoam::scene::common::PLUGIN_DIR_ENV) {
         Some(d) if !d.is_empty() => PathBuf::from(d),
         _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("build/of-plugin"),
     };

@@ -137,7 +137,8 @@ pub fn plugin_utility(suite: &str, name: &str) -> Option<PathBuf> {
 /// projection on, written at every step), with `extra` added to its `fiberOrientation`
 /// entry after `projection` (e.g. `maxStrainPerSubstep 0.05;`).
 pub fn write_shear_cuboid(dir: &Path, dt: f64, end_time: f64, extra: &str) {
-    use foamfit::openfoam::scene::cuboid::{write_cuboid, CuboidSpec, ParamsSource, Viscosity};
+    use foamfit::openfoam::scene::common::ParamsSource;
+    use foamfit::openfoam::scene::cuboid::{write_cuboid, CuboidSpec, Viscosity};
     let source = ParamsSource::load(&repo().join("of-cases/params/ard-rsc-table4.toml"))
         .expect("params file");
     let mut spec = CuboidSpec::paper(plugin_library());

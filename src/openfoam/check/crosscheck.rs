@@ -87,7 +87,7 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 fn compare_params(case: &Path, spec: &ModelSpec) -> ParamsCheck {
-    let path = case.join(crate::openfoam::scene::cuboid::PARAMS_COPY);
+    let path = case.join(crate::openfoam::scene::common::PARAMS_COPY);
     if !path.is_file() {
         return ParamsCheck::Missing;
     }

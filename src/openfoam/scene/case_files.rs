@@ -17,15 +17,7 @@ use crate::numerics::model::ModelSpec;
 use crate::numerics::params::Params;
 use crate::openfoam::format::dict::{Dict, FoamFileWriter, Value};
 use crate::openfoam::plugin::FiberOrientation;
-use crate::openfoam::scene::cuboid::{CaseError, ParamsSource, PARAMS_COPY};
-
-/// An I/O error on `path` as a [`CaseError`].
-pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> CaseError + '_ {
-    move |source| CaseError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
+use crate::openfoam::scene::common::{io_err, CaseError, ParamsSource, PARAMS_COPY};
 
 /// The banner of a writer's files: the scene and the command that regenerates them.
 #[derive(Debug, Clone, Copy)]

@@ -45,7 +45,7 @@ use crate::openfoam::scene::case_files::{
     self, annotated_fiber_orientation, aspect_ratio_rule, fiber_orientation_object, one_block_mesh,
     plugin_library, scalar_transport, Banner, CaseFiles, FiberOrientationNotes, RunControl,
 };
-use crate::openfoam::scene::cuboid::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT};
+use crate::openfoam::scene::common::{plugin_model, CaseError, ParamsSource, FUNCTION_OBJECT};
 
 /// The application the disk runs.
 pub const DISK_SOLVER: &str = "scalarTransportFoam";

@@ -2,6 +2,9 @@
 //!
 //! * [`cuboid`], [`disk`], [`slab`], [`plate`]: the case writers (the paper's cuboid,
 //!   the centre-gated disk, the compare demo's slab, the injection-moulded plate);
+//! * [`common`]: what every writer shares below the file skeleton: the parameters file
+//!   ([`common::ParamsSource`]), the writers' error ([`common::CaseError`]), the plugin
+//!   library's lookup ([`common::find_plugin_library`]) and the model the plugin takes;
 //! * [`case_files`]: what every case writer writes alike (file set and banner,
 //!   controlDict's run control, the annotated `fiberOrientation` object, fvSchemes' common
 //!   entries, the linear solvers, scalarTransportFoam's dummy scalar, decomposeParDict);
@@ -10,6 +13,7 @@
 
 pub mod case_dir;
 pub mod case_files;
+pub mod common;
 pub mod cuboid;
 pub mod disk;
 pub mod plate;

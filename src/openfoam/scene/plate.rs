@@ -41,7 +41,7 @@ pub use mesh::{Part, PatchKind, PlateMesh, Symmetry};
 pub use presets::ModelPreset;
 pub use scene::{MeshSpec, Resolution, Scene};
 
-pub use crate::openfoam::scene::cuboid::{PLUGIN_DIR_ENV, PLUGIN_LIBRARY};
+use crate::openfoam::scene::common::{find_plugin_library, PLUGIN_LIBRARY};
 /// Flow Courant number limit (creeping flow, implicit momentum: may exceed 1). Where the
 /// melt has filled the sprue foot the flow's Courant number, not the interface's, set the
 /// step: at 2, 1,440 steps for the quick (quarter, 5 across) fill; at 10, 434 steps and
@@ -198,7 +198,7 @@ pub struct PlateRecord {
 /// The plugin library: `$FOAMFIT_PLUGIN_DIR/lib/libfoamfitFiber.so`, else the build folder
 /// of this source tree. None if neither exists.
 pub fn find_plugin() -> Option<PathBuf> {
-    crate::openfoam::scene::cuboid::find_plugin_library().ok()
+    find_plugin_library().ok()
 }
 
 /// Sample points of the sets function object (m).

@@ -37,16 +37,17 @@ use crate::numerics::params::Params;
 use crate::openfoam::format::dict::{Dict, FoamFileWriter, Value};
 use crate::openfoam::scene::case_dir::write_case_dir;
 use crate::openfoam::scene::case_files::{
-    self, annotated_fiber_orientation, aspect_ratio_rule, fiber_orientation_object, one_block_mesh,
-    plugin_library, scalar_transport, Banner, CaseFiles, FiberOrientationNotes, RunControl,
+    self, annotated_fiber_orientation, aspect_ratio_rule, decompose_par_dict,
+    fiber_orientation_object, one_block_mesh, plugin_library, scalar_transport, Banner, CaseFiles,
+    FiberOrientationNotes, RunControl,
 };
-use crate::openfoam::scene::cuboid::{decompose_par_dict, plugin_model, CaseError, ParamsSource};
+use crate::openfoam::scene::common::{plugin_model, CaseError, ParamsSource};
 
 /// The application the slab runs.
 pub const SLAB_SOLVER: &str = "scalarTransportFoam";
 
 /// The name of the function object in `controlDict`'s `functions`.
-pub const SLAB_FUNCTION_OBJECT: &str = crate::openfoam::scene::cuboid::FUNCTION_OBJECT;
+pub const SLAB_FUNCTION_OBJECT: &str = crate::openfoam::scene::common::FUNCTION_OBJECT;
 
 /// The settings of a slab case.
 #[derive(Debug, Clone, PartialEq)]
