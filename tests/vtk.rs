@@ -11,12 +11,10 @@ mod common;
 use common::{foamfit, in_ci, ok, s};
 use foamfit::openfoam::{read_cell_centres, read_symm_tensor_field};
 use foamfit::results::compare::{
-    compare_column, extract_column, read_case, synthetic_ct, write_ct_csv, MeshUnit, SprueSide,
-    Surface, TimeSel,
+    compare_column, extract_column, read_case, read_vtk_case, synthetic_ct, write_ct_csv, MeshUnit,
+    SprueSide, Surface, TimeSel,
 };
-use foamfit::results::vtk::{
-    cell_centres, read_grid, read_vtk, read_vtk_case, vertex_mean, SymOrder, VtkError,
-};
+use foamfit::results::vtk::{cell_centres, read_grid, read_vtk, vertex_mean, SymOrder, VtkError};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

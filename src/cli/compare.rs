@@ -4,13 +4,13 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::fsutil::write_atomic;
 use foamfit::results::compare::{
-    compare_column, extract_column, read_ct_csv, synthetic_ct, write_ct_csv, CaseData, Comparison,
-    CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
+    compare_column, extract_column, read_any_case, read_ct_csv, synthetic_ct, write_ct_csv,
+    CaseData, Comparison, CtProfile, MeshUnit, Position, SprueSide, Surface, TimeSel,
 };
 use foamfit::results::plot::{
     bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, Series,
 };
-use foamfit::results::vtk::{read_any_case, SymOrder};
+use foamfit::results::vtk::SymOrder;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

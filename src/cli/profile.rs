@@ -3,12 +3,12 @@
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use foamfit::fsutil::write_atomic;
-use foamfit::results::compare::interp_linear;
 use foamfit::results::compare::{
-    along_flow, read_ct_csv, FlowProfile, Layer, MeshUnit, Position, SprueSide, TimeSel,
+    along_flow, interp_linear, read_any_case, read_ct_csv, FlowProfile, Layer, MeshUnit, Position,
+    SprueSide, TimeSel,
 };
 use foamfit::results::plot::{plot_panels, Color, LineStyle, Panel, Series};
-use foamfit::results::vtk::{read_any_case, SymOrder};
+use foamfit::results::vtk::SymOrder;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

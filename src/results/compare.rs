@@ -47,11 +47,12 @@ mod along_flow;
 mod column;
 mod ct;
 
+pub use crate::results::common::{TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL};
 pub use along_flow::{along_flow, FlowProfile, Layer};
 pub use column::{
-    extract_column, interp_linear, read_case, read_centres, read_orientation, resolve_time,
-    run_write_cell_centres, sample_column, CaseData, CentreSource, Column, Sampling, Surface,
-    TimeSel, SAME_Z_TOL, SIM_PSD_TOL, SIM_TRACE_TOL,
+    extract_column, interp_linear, read_any_case, read_case, read_centres, read_orientation,
+    read_vtk_case, resolve_time, run_write_cell_centres, sample_column, CaseData, CentreSource,
+    Column, Sampling, Surface, SAME_Z_TOL,
 };
 pub use ct::{
     ct_csv_string, parse_ct_csv, read_ct_csv, synthetic_ct, write_ct_csv, CtProfile, CT_TOL,

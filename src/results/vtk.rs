@@ -3,7 +3,7 @@
 //! compare` and `foamfit profile`; and a foamfit OpenFOAM case's orientation for ParaView
 //! and mapping tools (`foamfit export`).
 //!
-//! # Reading ([`read_vtk_case`])
+//! # Reading ([`read_vtk`]; as `compare`'s case data: [`crate::results::compare::read_vtk_case`])
 //! * Files: `.vtu` (XML UnstructuredGrid: ASCII, inline base64 binary, appended raw or
 //!   base64, zlib/lz4/lzma compressed, as far as vtkio reads them) and `.vtk` (legacy
 //!   `DATASET UNSTRUCTURED_GRID`, ASCII or binary). A directory is taken as `foamToVTK`
@@ -37,9 +37,7 @@
 //! `force`.
 
 use crate::numerics::tensor::{symmetric_eigen, SymTensor};
-use crate::results::compare::{
-    CaseData, CaseScene, CentreSource, CompareError, MeshUnit, TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL,
-};
+use crate::results::common::{TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL};
 use std::path::{Path, PathBuf};
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, ElementType, Piece,
@@ -1289,45 +1287,6 @@ pub fn read_vtk(
         vertex_mean_cells: vm,
         cell_types,
     })
-}
-
-/// [`read_vtk`] as the [`CaseData`] of `compare` and `profile` (centres scaled to mm, no
-/// scene metadata: positions and the sprue side come from the command line).
-pub fn read_vtk_case(
-    path: &Path,
-    field: &str,
-    time: TimeSel,
-    unit: MeshUnit,
-    order: SymOrder,
-) -> Result<CaseData, VtkError> {
-    let v = read_vtk(path, field, time, order)?;
-    let s = unit.to_mm();
-    Ok(CaseData {
-        case: path.to_path_buf(),
-        time: v.time.map(|t| t.to_string()).unwrap_or_else(|| "-".into()),
-        centres_mm: v.centres.iter().map(|c| c.map(|x| x * s)).collect(),
-        a: v.a,
-        centres_from: CentreSource::Vtk {
-            file: v.file,
-            vertex_mean_cells: v.vertex_mean_cells,
-        },
-        scene: CaseScene::default(),
-    })
-}
-
-/// An OpenFOAM case or a VTK input ([`is_vtk_input`]), read for `compare`/`profile`.
-pub fn read_any_case(
-    path: &Path,
-    field: &str,
-    time: TimeSel,
-    unit: MeshUnit,
-    run_postprocess: bool,
-    order: SymOrder,
-) -> Result<CaseData, CompareError> {
-    if is_vtk_input(path) {
-        return Ok(read_vtk_case(path, field, time, unit, order)?);
-    }
-    crate::results::compare::read_case(path, field, time, unit, run_postprocess)
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1,10 +1,14 @@
 //! The simulated columns: the case read for comparison (time resolution, the cell
-//! centres, the orientation field `A`; [`read_case`]) and the through-thickness column at
+//! centres, the orientation field `A`; [`read_case`], or a VTK input through
+//! [`crate::results::vtk`]: [`read_vtk_case`], either: [`read_any_case`]) and the
+//! through-thickness column at
 //! a CT position ([`extract_column`]) sampled at the CT `z`'s ([`sample_column`]), as the
 //! [`super`] module documentation describes.
 
 use crate::openfoam::{self, FoamError};
+use crate::results::common::{TimeSel, SIM_PSD_TOL, SIM_TRACE_TOL};
 use crate::results::compare::{case_err, read_scene, CaseScene, CompareError, MeshUnit, SprueSide};
+use crate::results::vtk::{is_vtk_input, read_vtk, SymOrder, VtkError};
 use std::path::{Path, PathBuf};
 
 /// A CT `z` counts as a cell-centre `z` within this fraction of the smallest spacing of
@@ -14,36 +18,6 @@ pub const SAME_Z_TOL: f64 = 0.02;
 // ---------------------------------------------------------------------------------------
 // Reading the case
 // ---------------------------------------------------------------------------------------
-
-/// Which time directory to read.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum TimeSel {
-    /// The latest time that holds the field.
-    Latest,
-    /// The time directory whose value is this (relative tolerance 1e-9).
-    At(f64),
-}
-
-impl std::str::FromStr for TimeSel {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let t = s.trim();
-        if t.eq_ignore_ascii_case("latest") {
-            return Ok(TimeSel::Latest);
-        }
-        let x = t
-            .parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| format!("time '{s}': expected 'latest' or a number"))?;
-        if x < 0.0 {
-            return Err(format!(
-                "time {x}: times of a run are >= 0 (a time directory name or 'latest')"
-            ));
-        }
-        Ok(TimeSel::At(x))
-    }
-}
 
 fn has_file(dir: &Path, name: &str) -> bool {
     let p = dir.join(name);
@@ -211,11 +185,6 @@ pub fn read_orientation(
     Ok(rows)
 }
 
-/// Allowed `|tr A - 1|` of a simulated cell (OpenFOAM writes 6 significant digits).
-pub const SIM_TRACE_TOL: f64 = 1e-3;
-/// Allowed negative eigenvalue of a simulated cell.
-pub const SIM_PSD_TOL: f64 = 1e-3;
-
 /// A case read for comparison: centres (mm) and `A` at one time.
 #[derive(Debug, Clone)]
 pub struct CaseData {
@@ -257,6 +226,45 @@ pub fn read_case(
         centres_from: from,
         scene,
     })
+}
+
+/// [`read_vtk`] as the [`CaseData`] of `compare` and `profile` (centres scaled to mm, no
+/// scene metadata: positions and the sprue side come from the command line).
+pub fn read_vtk_case(
+    path: &Path,
+    field: &str,
+    time: TimeSel,
+    unit: MeshUnit,
+    order: SymOrder,
+) -> Result<CaseData, VtkError> {
+    let v = read_vtk(path, field, time, order)?;
+    let s = unit.to_mm();
+    Ok(CaseData {
+        case: path.to_path_buf(),
+        time: v.time.map(|t| t.to_string()).unwrap_or_else(|| "-".into()),
+        centres_mm: v.centres.iter().map(|c| c.map(|x| x * s)).collect(),
+        a: v.a,
+        centres_from: CentreSource::Vtk {
+            file: v.file,
+            vertex_mean_cells: v.vertex_mean_cells,
+        },
+        scene: CaseScene::default(),
+    })
+}
+
+/// An OpenFOAM case or a VTK input ([`is_vtk_input`]), read for `compare`/`profile`.
+pub fn read_any_case(
+    path: &Path,
+    field: &str,
+    time: TimeSel,
+    unit: MeshUnit,
+    run_postprocess: bool,
+    order: SymOrder,
+) -> Result<CaseData, CompareError> {
+    if is_vtk_input(path) {
+        return Ok(read_vtk_case(path, field, time, unit, order)?);
+    }
+    read_case(path, field, time, unit, run_postprocess)
 }
 
 // ---------------------------------------------------------------------------------------
