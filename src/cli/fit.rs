@@ -1,4 +1,5 @@
-//! `foamfit fit`: fit FT, RSC or ARD-RSC parameters to microscale orientation data.
+//! `foamfit fit`: fit FT, RSC, ARD-RSC, MRD, iARD-RPR or pARD-RPR parameters to microscale
+//! orientation data.
 
 use anyhow::{bail, Context, Result};
 use clap::Args;

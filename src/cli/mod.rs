@@ -38,15 +38,19 @@ struct Cli {
 enum Command {
     /// Integrate A(t) in a constant velocity gradient.
     Solve(solve::SolveArgs),
-    /// Fit FT, RSC or ARD-RSC parameters to microscale orientation data.
+    /// Fit FT, RSC, ARD-RSC, MRD, iARD-RPR or pARD-RPR parameters to microscale orientation
+    /// data.
     Fit(fit::FitArgs),
-    /// Compare through-thickness A11, A22 with CT profiles: MSE table and plots.
+    /// Through-thickness A11, A22 of OpenFOAM cases or VTK results against CT profiles: MSE
+    /// table and plots.
     Compare(compare::CompareArgs),
     /// A11, A22 along the flow path under the surface or in the midplane.
     Profile(profile::ProfileArgs),
-    /// Write an OpenFOAM case from a params.toml: the simple-shear cuboid or the plate scene.
+    /// Write an OpenFOAM case: the simple-shear cuboid, the centre-gated disk, the compare
+    /// slab or the injection-moulded plate.
     Prepare(prepare::PrepareArgs),
-    /// Run an OpenFOAM case: blockMesh, decomposePar, the solver, reconstructPar.
+    /// Run an OpenFOAM case: blockMesh, the cell centres, the solver (decomposed with
+    /// --np > 1); a plate case's sanity report.
     Run(run::RunArgs),
     /// Compare an OpenFOAM run's orientation with foamfit's integration of the same model.
     Crosscheck(crosscheck::CrosscheckArgs),
