@@ -1,4 +1,7 @@
-//! A generic parser for OpenFOAM files (dictionaries, fields, label lists), built on nom.
+//! A generic parser for OpenFOAM files (dictionaries, fields, label lists): a hand-written
+//! cursor over the bytes (`Parser`); nom supplies a few byte-level pieces (the
+//! `take_while`/`take_until` scans of words, numbers, comments and list sizes, and the
+//! little-endian decoding of binary lists).
 //!
 //! The file is read into a [`FoamDict`] tree of entries; entry values are token lists.
 //! Typed lists (`List<scalar|vector|sphericalTensor|symmTensor|tensor|label> N (...)`),
