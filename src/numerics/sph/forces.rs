@@ -408,16 +408,27 @@ pub fn evaluate(
                     v[i][1] - v[j][1] - im.jump,
                     v[i][2] - v[j][2],
                 ];
-                let pi = Chain {
-                    prev: prev[f],
-                    next: next[f],
+                // each pair's force is computed once, from the particle with the lower
+                // index, so that the two particles get exactly opposite forces (momentum
+                // is conserved; PySPH computes it from either side with that side's
+                // weights, which drifts the box)
+                let (ci, cj) = (
+                    Chain {
+                        prev: prev[f],
+                        next: next[f],
+                    },
+                    Chain {
+                        prev: prev[g],
+                        next: next[g],
+                    },
+                );
+                let (first, second, d, v, sign) = if f < g {
+                    (&ci, &cj, im.d, vij, 1.0)
+                } else {
+                    (&cj, &ci, im.d.map(|x| -x), vij.map(|x| -x), -1.0)
                 };
-                let pj = Chain {
-                    prev: prev[g],
-                    next: next[g],
-                };
-                if let Some((fv, overlap)) = contact_force(c, &pi, &pj, &im.d, &vij) {
-                    axpy(&mut force, 1.0, &fv);
+                if let Some((fv, overlap)) = contact_force(c, first, second, &d, &v) {
+                    axpy(&mut force, sign, &fv);
                     max_overlap = max_overlap.max(overlap);
                     count += 1;
                 }

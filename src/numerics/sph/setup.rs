@@ -267,10 +267,12 @@ impl MicroSetup {
         Ok(())
     }
 
-    /// Number of fibers: `round(phi C^3 / (l dx^2))`, as PySPH's example counts them.
+    /// Number of fibers: `round(phi C^3 / (l dx^2))`, computed as PySPH's example does
+    /// (in metres, ties to even: 7 / 68 / 202 fibers at 1 / 10 / 30 vol-% in its box).
     pub fn n_fibers(&self) -> usize {
-        let c = self.box_edge as f64;
-        (self.volume_fraction * c * c * c / self.fiber_particles as f64).round() as usize
+        let c = self.box_edge as f64 * self.dx;
+        let l = self.fiber_particles as f64 * self.dx;
+        (self.volume_fraction * c.powi(3) / (l * self.dx.powi(2))).round_ties_even() as usize
     }
 
     /// Geometric aspect ratio `l / d = n dx / (2 dx / sqrt(pi))`.
