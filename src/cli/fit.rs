@@ -27,13 +27,15 @@ pub struct FitArgs {
     /// with D1 = 1), iard-rpr (C_I, C_M, alpha, beta) or pard-rpr (C_I, Omega, alpha, beta).
     #[arg(long)]
     pub model: ModelKind,
-    /// Geometric fiber aspect ratio l/d of the micro simulation (SPH data: 4.431135).
+    /// Geometric fiber aspect ratio l/d of the micro simulation (SPH data: 4.431135);
+    /// by default taken from the micro.toml that `foamfit micro` wrote beside the data.
     #[arg(long)]
-    pub aspect_ratio: f64,
+    pub aspect_ratio: Option<f64>,
     /// Map the geometric aspect ratio to an ellipsoid's: zhang (paper eq. 17) or none.
     #[arg(long, default_value = "zhang")]
     pub equivalent: Equivalent,
-    /// Fiber volume fraction (only recorded in the parameters file).
+    /// Fiber volume fraction (only recorded in the parameters file); by default from the
+    /// data's micro.toml when there is one.
     #[arg(long)]
     pub volume_fraction: Option<f64>,
     /// Micro data, one CSV per realization: 10 columns without header (t and the 9
@@ -355,7 +357,32 @@ pub fn run(args: FitArgs) -> Result<()> {
             args.model
         );
     }
-    foamfit::numerics::limits::aspect_ratio("--aspect-ratio", args.aspect_ratio)
+    let mut args = args;
+    let from_micro = fiber_from_micro_toml(&args.data)?;
+    if args.aspect_ratio.is_none() || args.volume_fraction.is_none() {
+        if let Some((path, r, phi)) = &from_micro {
+            eprintln!(
+                "foamfit fit: the fiber from {}: {}{}",
+                path.display(),
+                if args.aspect_ratio.is_none() {
+                    format!("aspect ratio {r:.6}")
+                } else {
+                    String::new()
+                },
+                if args.volume_fraction.is_none() {
+                    format!(" volume fraction {phi}")
+                } else {
+                    String::new()
+                },
+            );
+            args.aspect_ratio.get_or_insert(*r);
+            args.volume_fraction.get_or_insert(*phi);
+        }
+    }
+    let Some(aspect_ratio) = args.aspect_ratio else {
+        bail!("--aspect-ratio is needed: the data have no micro.toml of `foamfit micro` beside them (the bundled SPH data: --aspect-ratio 4.431135)");
+    };
+    foamfit::numerics::limits::aspect_ratio("--aspect-ratio", aspect_ratio)
         .map_err(anyhow::Error::msg)?;
     if let Some(phi) = args.volume_fraction {
         if !(phi > 0.0 && phi < foamfit::numerics::material::PHI_MAX_HEXAGONAL) {
@@ -404,7 +431,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         read_ensemble(&args.data)?
     };
     let setup = FitSetup {
-        aspect_ratio: args.equivalent.apply(args.aspect_ratio),
+        aspect_ratio: args.equivalent.apply(aspect_ratio),
         closure: args.closure,
         flow,
         integrator,
@@ -428,7 +455,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         "foamfit fit: {} on {} file(s), aspect ratio {} -> {:.5} ({}), closure {}, L = {}, {}, optimizer {}, budget {}, seed {}",
         args.model,
         ens.members.len(),
-        args.aspect_ratio,
+        aspect_ratio,
         setup.aspect_ratio,
         args.equivalent,
         args.closure,
@@ -448,7 +475,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         &ens,
         &opts,
         FiberParams {
-            aspect_ratio: args.aspect_ratio,
+            aspect_ratio,
             equivalent: args.equivalent,
             volume_fraction: args.volume_fraction,
             viscosity_form: Default::default(),
@@ -476,4 +503,35 @@ pub fn run(args: FitArgs) -> Result<()> {
         eprintln!("  wrote {}", plot.display());
     }
     Ok(())
+}
+
+/// The fiber (geometric aspect ratio, volume fraction) of data that `foamfit micro` wrote:
+/// `DIR/micro.toml` beside `DIR/<k>/A.csv`. All files must come from one study.
+fn fiber_from_micro_toml(data: &[PathBuf]) -> Result<Option<(PathBuf, f64, f64)>> {
+    let mut found: Option<(PathBuf, f64, f64)> = None;
+    for p in data {
+        let candidate = p
+            .parent()
+            .and_then(Path::parent)
+            .map(|d| d.join("micro.toml"))
+            .filter(|m| m.is_file());
+        let Some(m) = candidate else {
+            if found.is_some() {
+                bail!("{}: no micro.toml beside it, but other data files have one: fit one study at a time, or give --aspect-ratio and --volume-fraction", p.display());
+            }
+            continue;
+        };
+        let setup = foamfit::numerics::sph::MicroSetup::read(&m)?;
+        let (r, phi) = (setup.aspect_ratio(), setup.volume_fraction);
+        match &found {
+            Some((first, r0, phi0)) if (*r0, *phi0) != (r, phi) => bail!(
+                "{} and {} describe different fibers (aspect ratio {r0} / {r}, volume fraction {phi0} / {phi}): fit one study at a time",
+                first.display(),
+                m.display()
+            ),
+            Some(_) => {}
+            None => found = Some((m, r, phi)),
+        }
+    }
+    Ok(found)
 }

@@ -194,12 +194,12 @@ pub fn run(args: MicroArgs) -> Result<()> {
         let flag = interrupt.clone();
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
     }
-    let multi =
-        MultiProgress::with_draw_target(if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        });
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let multi = MultiProgress::with_draw_target(if terminal {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    });
     let style =
         ProgressStyle::with_template("{prefix:>6} [{bar:40}] {pos}/{len} rows {msg} (eta {eta})")
             .map(|s| s.progress_chars("=> "))
@@ -211,9 +211,20 @@ pub fn run(args: MicroArgs) -> Result<()> {
             bar.set_style(style.clone());
             bar.set_prefix(format!("#{k}"));
             let end = schedule.outputs as f64 * setup.output_interval;
+            let started = std::time::Instant::now();
             let progress = |t: f64| {
-                bar.set_position((t / end * schedule.outputs as f64).round() as u64);
+                let row = (t / end * schedule.outputs as f64).round() as u64;
+                bar.set_position(row);
                 bar.set_message(format!("t {t:.3} s"));
+                // a log line every 5 % when stderr is a file (batch runs)
+                let step = (schedule.outputs as u64 / 20).max(1);
+                if !terminal && row % step == 0 {
+                    eprintln!(
+                        "  realization {k}: t = {t:.3} s ({:.0} %), {:.0} s wall",
+                        100.0 * t / end,
+                        started.elapsed().as_secs_f64()
+                    );
+                }
             };
             let r = run_realization(
                 &args.out, &setup, &schedule, k, args.force, &interrupt, &progress,

@@ -161,7 +161,8 @@ impl Simulation {
         let half_l = 0.5 * bx.length;
         let (a, ahat) = (&self.scratch.a, &self.scratch.ahat);
         self.vstar.resize(self.state.len(), [0.0; 3]);
-        let t_next = self.state.time + dt;
+        // the time from the step count, so that output times land exactly
+        let t_next = (self.state.step + 1) as f64 * dt;
         let offset_next = bx.offset(t_next);
         let mut wrap = 0.0;
         for i in 0..self.state.len() {
