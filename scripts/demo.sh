@@ -7,6 +7,8 @@
 # 1. solve: the paper's simple-shear cases (Fig. 7: FT with C_I from Phan-Thien, Bay and
 #    the micro fit of Table 3; Fig. 8: ARD-RSC with Table 4), r = 22.16, 300 s.
 # 2. fit: FT, RSC and ARD-RSC to the bundled SPH data (Meyer et al. 2020, 10 vol-%).
+#    micro: a short SPH shear box of foamfit's own (foamfit micro: 2 realizations, a small
+#    box, 2 strain units, seconds) fitted with FT, to show the data-making half end to end.
 # 3. OpenFOAM: the cuboid shear case with the fitted ARD-RSC, run with the plugin, and the
 #    Rust/OpenFOAM cross-check (paper Sect. 3.3.1 and Fig. 8).
 # 4. compare: four models on a small OpenFOAM slab case (foamfit prepare slab + run) against
@@ -44,6 +46,11 @@ for model in ft rsc ard-rsc; do
     "$FF" fit --model "$model" --aspect-ratio 4.431135 --volume-fraction 0.1 "${DATA[@]}" \
         --out "$OUT/fit/$model.toml" --plot "$OUT/fit/$model.png" --seed 1
 done
+
+echo "== 2b. micro: a short SPH shear box (box 10 dx, 10 vol-%, 2 strain units, 2 realizations), fitted with FT"
+"$FF" micro --preset meyer2020 --volume-fraction 0.1 --box-edge 10 --end-strain 2 --output-interval 0.05 \
+    --realizations 2 --out "$OUT/micro" --force
+"$FF" fit --model ft "$OUT"/micro/*/A.csv --out "$OUT/micro/ft.toml" --plot "$OUT/micro/ft.png" --seed 1
 
 if "$FF" prepare --help >/dev/null 2>&1; then
     echo "== 3. OpenFOAM cuboid shear case with the fitted ARD-RSC, and the cross-check"
