@@ -97,6 +97,8 @@ pub struct Geom {
     pub r2: f64,
     pub w: f64,
     pub fw: f64,
+    /// `fw r^2 / (r^2 + eps)`: the viscous terms' `(x . grad W) / (r^2 + eps)`.
+    pub fv: f64,
     pub jump: f64,
 }
 
@@ -120,6 +122,10 @@ pub struct Scratch {
     next: Vec<[f64; 3]>,
     /// Links the bending broke in this evaluation.
     pub newly_broken: Vec<usize>,
+    /// Wall time spent (s), summed over evaluations: pair geometry, density and the
+    /// fibers' wall values and velocity gradient, the momentum equation, the chains'
+    /// forces and contacts.
+    pub times: [f64; 4],
 }
 
 #[inline]
@@ -176,7 +182,14 @@ pub fn evaluate(
     s.next.resize(nfib, [0.0; 3]);
     s.newly_broken.clear();
 
+    let mut clock = std::time::Instant::now();
+    let mut lap = |phase: usize, times: &mut [f64; 4]| {
+        let now = std::time::Instant::now();
+        times[phase] += (now - clock).as_secs_f64();
+        clock = now;
+    };
     // 0. the geometry of every neighbour pair, once
+    let eps = c.eps();
     s.geom.resize(list.index.len(), Geom::default());
     s.geom
         .par_iter_mut()
@@ -195,12 +208,14 @@ pub fn evaluate(
                 r2,
                 w,
                 fw,
+                fv: fw * r2 / (r2 + eps),
                 jump: im.jump,
             };
         });
     let geom = &s.geom;
     let index = &list.index;
 
+    lap(0, &mut s.times);
     // 1. fluid: summation density over fluid and fiber neighbours, equation of state
     let w0 = c.kernel.w(0.0);
     let fluid_volume: Vec<f64> = (0..nf)
@@ -301,67 +316,61 @@ pub fn evaluate(
         *g = l;
     });
 
+    lap(1, &mut s.times);
     // 4. momentum: pressure, viscosity, no-slip at the fibers, artificial stress
-    let eps = c.eps();
-    let (rho, p, nd, ug) = (&s.rho, &s.p, &s.number_density, &s.wall_velocity);
+    let (rho, p, ug) = (&s.rho, &s.p, &s.wall_velocity);
     let vhat = &st.vhat;
     let pb = c.background_pressure;
+    let inv_mass = 1.0 / c.mass;
+    // per particle: squared volume and rho (vhat - v), the artificial stress's factor
+    let vol2: Vec<f64> = s.number_density.iter().map(|n| 1.0 / (n * n)).collect();
+    let slip: Vec<[f64; 3]> = (0..n)
+        .map(|i| [0, 1, 2].map(|k| rho[i] * (vhat[i][k] - v[i][k])))
+        .collect();
+    let two_nu = 2.0 * c.nu;
     s.a.par_iter_mut()
         .zip(s.ahat.par_iter_mut())
         .enumerate()
         .for_each(|(i, (ai, ahi))| {
             let fluid_i = i < nf;
-            let vol_i = 1.0 / nd[i];
             let (mut acc, mut acch) = ([0.0; 3], [0.0; 3]);
-            let eta_i = c.nu * rho[i];
-            let stress_i = |d: &[f64; 3]| -> [f64; 3] {
-                // (A_i . grad W), A_ab = rho v_a (vhat_b - v_b)
-                let k = rho[i]
-                    * ((vhat[i][0] - v[i][0]) * d[0]
-                        + (vhat[i][1] - v[i][1]) * d[1]
-                        + (vhat[i][2] - v[i][2]) * d[2]);
-                [k * v[i][0], k * v[i][1], k * v[i][2]]
-            };
+            let (rho_i, p_i, vi) = (rho[i], p[i], v[i]);
             for e in entries(i) {
                 let (j, im) = (index[e] as usize, &geom[e]);
-                let r2 = im.r2;
-                if r2 >= support2 {
+                if im.r2 >= support2 {
                     continue;
                 }
                 let fluid_j = j < nf;
-                let fw = im.fw;
-                let grad = im.d.map(|d| fw * d);
-                let vol_j = 1.0 / nd[j];
-                let k = (vol_i * vol_i + vol_j * vol_j) / c.mass;
-                let pbar = (rho[j] * p[i] + rho[i] * p[j]) / (rho[i] + rho[j]);
+                let grad = im.d.map(|d| im.fw * d);
+                let k = (vol2[i] + vol2[j]) * inv_mass;
+                let rho_j = rho[j];
+                let inv = 1.0 / (rho_i + rho_j);
+                // density-weighted pressure and the harmonic mean of the viscosities
+                let pbar = (rho_j * p_i + rho_i * p[j]) * inv;
+                let eta = two_nu * rho_i * rho_j * inv;
+                let visc = k * eta * im.fv;
                 axpy(&mut acc, -k * pbar, &grad);
-                let eta_j = c.nu * rho[j];
-                let eta = 2.0 * eta_i * eta_j / (eta_i + eta_j);
-                let visc = k * eta * fw * r2 / (r2 + eps);
-                let vj = [v[j][0], v[j][1] + im.jump, v[j][2]];
                 if fluid_i {
                     axpy(&mut acch, -k * pb, &grad);
                     if fluid_j {
-                        let vij = [v[i][0] - vj[0], v[i][1] - vj[1], v[i][2] - vj[2]];
+                        let vj = [v[j][0], v[j][1] + im.jump, v[j][2]];
+                        let vij = [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]];
                         axpy(&mut acc, visc, &vij);
-                        let si = stress_i(&grad);
-                        let kj = rho[j]
-                            * ((vhat[j][0] - v[j][0]) * grad[0]
-                                + (vhat[j][1] - v[j][1]) * grad[1]
-                                + (vhat[j][2] - v[j][2]) * grad[2]);
-                        let sj = [kj * vj[0], kj * vj[1], kj * vj[2]];
+                        // (A . grad W) with A_ab = rho v_a (vhat_b - v_b), mean of i and j
+                        let ki = dot(&slip[i], &grad);
+                        let kj = dot(&slip[j], &grad);
                         for a in 0..3 {
-                            acc[a] += 0.5 * k * (si[a] + sj[a]);
+                            acc[a] += 0.5 * k * (ki * vi[a] + kj * vj[a]);
                         }
                     } else {
                         let g = ug[j - nf];
-                        let vij = [v[i][0] - g[0], v[i][1] - g[1] - im.jump, v[i][2] - g[2]];
+                        let vij = [vi[0] - g[0], vi[1] - g[1] - im.jump, vi[2] - g[2]];
                         axpy(&mut acc, visc, &vij);
                     }
                 } else if fluid_j {
                     // the fluid's traction on the fiber: the no-slip term's reaction
                     let g = ug[i - nf];
-                    let vij = [g[0] - vj[0], g[1] - vj[1], g[2] - vj[2]];
+                    let vij = [g[0] - v[j][0], g[1] - v[j][1] - im.jump, g[2] - v[j][2]];
                     axpy(&mut acc, visc, &vij);
                 }
             }
@@ -369,6 +378,7 @@ pub fn evaluate(
             *ahi = if fluid_i { acch } else { [0.0; 3] };
         });
 
+    lap(2, &mut s.times);
     // 5. the chains' own forces, fiber by fiber (each writes only its own particles)
     let (prev, next, grad_v) = (&s.prev, &s.next, &s.grad_v);
     let broken: Vec<Vec<usize>> = s.a[nf..]
@@ -443,6 +453,7 @@ pub fn evaluate(
         max_overlap = max_overlap.max(ov);
         n_contacts += count;
     }
+    lap(3, &mut s.times);
     EvalStats {
         max_density_variation,
         max_link_strain,

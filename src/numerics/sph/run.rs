@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use super::orientation::{orientation_tensor, pysph_estimator};
 use super::setup::{Derived, MicroFile, MicroSetup, FORMAT};
-use super::simulation::{BlowUp, Extremes, Simulation};
+use super::simulation::{BlowUp, Cost, Extremes, Simulation};
 use super::state::{PlacementError, State};
 use crate::fsutil::write_atomic;
 
@@ -92,6 +92,8 @@ pub struct RealizationRecord {
     /// Mean over the rows of the squared differences of the six components between the
     /// per-fiber estimator and PySPH's example estimator.
     pub estimator_mse6: f64,
+    /// Where this session's wall time went.
+    pub cost: Cost,
 }
 
 /// The time grid: `steps_per_output` steps of `dt` between rows, `outputs` rows after t = 0.
@@ -388,6 +390,7 @@ fn make_record(
         max_trace_drift: max_trace,
         min_eigenvalue: if min_eig.is_finite() { min_eig } else { 0.0 },
         estimator_mse6: mse / rows.t.len().max(1) as f64,
+        cost: sim.cost(),
     }
 }
 

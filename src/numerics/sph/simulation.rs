@@ -58,6 +58,20 @@ pub struct Simulation {
     drift: Vec<[f64; 3]>,
     scratch: Scratch,
     vstar: Vec<[f64; 3]>,
+    /// Wall time in neighbour-list builds and in whole steps (s).
+    list_time: f64,
+    step_time: f64,
+}
+
+/// Where the wall time of a run went (s), this session.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Cost {
+    pub pair_geometry_s: f64,
+    pub density_and_walls_s: f64,
+    pub momentum_s: f64,
+    pub fiber_forces_and_contacts_s: f64,
+    pub neighbour_list_s: f64,
+    pub integration_s: f64,
 }
 
 impl Simulation {
@@ -95,6 +109,8 @@ impl Simulation {
             drift: vec![[0.0; 3]; n],
             scratch: Scratch::default(),
             vstar: Vec::new(),
+            list_time: 0.0,
+            step_time: 0.0,
         };
         sim.rebuild();
         sim
@@ -105,11 +121,26 @@ impl Simulation {
     }
 
     fn rebuild(&mut self) {
+        let started = std::time::Instant::now();
         let radius = self.constants.kernel.support() + SKIN * self.constants.dx;
         self.list =
             NeighbourList::build(&self.constants.bx, &self.state.x, self.state.time, radius);
         self.drift.iter_mut().for_each(|d| *d = [0.0; 3]);
         self.extremes.list_builds += 1;
+        self.list_time += started.elapsed().as_secs_f64();
+    }
+
+    /// Where the wall time went so far.
+    pub fn cost(&self) -> Cost {
+        let [g, d, m, f] = self.scratch.times;
+        Cost {
+            pair_geometry_s: g,
+            density_and_walls_s: d,
+            momentum_s: m,
+            fiber_forces_and_contacts_s: f,
+            neighbour_list_s: self.list_time,
+            integration_s: (self.step_time - g - d - m - f - self.list_time).max(0.0),
+        }
     }
 
     fn ensure_list(&mut self) {
@@ -137,6 +168,13 @@ impl Simulation {
 
     /// One time step.
     pub fn step(&mut self) -> Result<EvalStats, BlowUp> {
+        let started = std::time::Instant::now();
+        let result = self.advance();
+        self.step_time += started.elapsed().as_secs_f64();
+        result
+    }
+
+    fn advance(&mut self) -> Result<EvalStats, BlowUp> {
         let dt = self.dt;
         let nf = self.state.n_fluid;
         self.ensure_list();
