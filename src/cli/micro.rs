@@ -218,7 +218,7 @@ pub fn run(args: MicroArgs) -> Result<()> {
                 bar.set_message(format!("t {t:.3} s"));
                 // a log line every 5 % when stderr is a file (batch runs)
                 let step = (schedule.outputs as u64 / 20).max(1);
-                if !terminal && row % step == 0 {
+                if !terminal && row.is_multiple_of(step) {
                     eprintln!(
                         "  realization {k}: t = {t:.3} s ({:.0} %), {:.0} s wall",
                         100.0 * t / end,
