@@ -95,6 +95,10 @@ pub struct MicroArgs {
     /// Coulomb friction coefficient of the fiber contacts
     #[arg(long)]
     pub contact_friction: Option<f64>,
+    /// Start the fibers out of contact (no fibers on neighbouring lattice lines; the
+    /// paper preset's default) or as PySPH's example places them (meyer2020's default)
+    #[arg(long)]
+    pub separated: Option<bool>,
     /// Time step as a fraction of the stability limit (<= 1)
     #[arg(long, default_value_t = 1.0)]
     pub dt_factor: f64,
@@ -134,6 +138,7 @@ fn setup_from(args: &MicroArgs) -> Result<MicroSetup> {
     set!(viscosity);
     set!(shear_rate);
     set!(contact_friction);
+    set!(separated);
     if let Some(g) = args.end_strain {
         s.end_time = g / s.shear_rate;
     }

@@ -67,6 +67,13 @@ pub struct MicroSetup {
     /// Time between output rows (s).
     pub output_interval: f64,
     pub initial: InitialOrientation,
+    /// Aligned start only: keep the fibers out of contact at the start (no two fibers on
+    /// face-neighbouring lattice lines, a free site between fibers on one line). PySPH's
+    /// example (and `meyer2020`) places them on any free line, overlapping by 0.113 d
+    /// where lines are neighbours; with the paper's stiff fibers that initial contact
+    /// pressure exceeds the fluid's and the box blows up within ten steps.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub separated: bool,
     /// Coulomb friction coefficient of the fiber contacts (0: frictionless, as the data).
     pub contact_friction: f64,
     /// Realizations (independent fiber placements).
@@ -117,6 +124,7 @@ impl Preset {
                     end_time,
                     output_interval: end_time / 1000.0,
                     initial: InitialOrientation::AlignedX1,
+                    separated: false,
                     contact_friction: 0.0,
                     realizations: 5,
                     seed: 1,
@@ -135,6 +143,7 @@ impl Preset {
                 end_time: 300.0,
                 output_interval: 0.5,
                 initial: InitialOrientation::AlignedX1,
+                separated: true,
                 contact_friction: 0.0,
                 realizations: 5,
                 seed: 1,

@@ -94,6 +94,21 @@ impl State {
                     if cells.iter().any(|&c| taken[c]) {
                         continue;
                     }
+                    if setup.separated {
+                        // the face-neighbouring lines and the sites beyond both tips free
+                        let w = |v: i64| v.rem_euclid(n as i64) as usize;
+                        let (jj, kk) = (j as i64, k as i64);
+                        let beside = (0..lf as i64).any(|m| {
+                            let x = w(first + m);
+                            [(jj - 1, kk), (jj + 1, kk), (jj, kk - 1), (jj, kk + 1)]
+                                .iter()
+                                .any(|&(a, b)| taken[site(x, w(a), w(b))])
+                        });
+                        let ends = taken[site(w(first - 1), j, k)] || taken[site(w(first + lf as i64), j, k)];
+                        if beside || ends {
+                            continue;
+                        }
+                    }
                     for &c in &cells {
                         taken[c] = true;
                     }
