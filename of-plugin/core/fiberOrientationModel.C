@@ -19,6 +19,26 @@ using namespace Foam::fiberOps;
 
 const Foam::scalar Foam::fiberOrientationModel::noFlowShearRate = 1e-100;
 
+// The one table of model names: the name foamfit writes and the summary
+// prints, then every spelling modelTypeFromName accepts, in lower case
+// (matched case-insensitively). foamfit's src/openfoam/plugin.rs has the same
+// table; tests/plugin_contract.rs checks both against each other through
+// foamfitFiberRates -models.
+const Foam::fiberOrientationModel::nameEntry
+Foam::fiberOrientationModel::modelNames[] =
+{
+    { modelType::Jeffery, "Jeffery", { "jeffery", nullptr, nullptr } },
+    { modelType::FT, "FT", { "ft", "folgar-tucker", "folgartucker" } },
+    { modelType::RSC, "RSC", { "rsc", nullptr, nullptr } },
+    { modelType::ARD_RSC, "ARD-RSC", { "ard-rsc", "ardrsc", "ard_rsc" } },
+    { modelType::MRD, "MRD", { "mrd", nullptr, nullptr } },
+    { modelType::iARD_RPR, "iARD-RPR", { "iard-rpr", "iardrpr", "iard_rpr" } },
+    { modelType::pARD_RPR, "pARD-RPR", { "pard-rpr", "pardrpr", "pard_rpr" } },
+};
+
+const int Foam::fiberOrientationModel::nModelNames =
+    sizeof(modelNames)/sizeof(modelNames[0]);
+
 
 // * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
 
@@ -50,6 +70,41 @@ inline Foam::symmTensor jefferyWith
 
 // * * * * * * * * * * * * * Static Member Functions * * * * * * * * * * * * //
 
+Foam::List<Foam::fiberOrientationModel::modelType>
+Foam::fiberOrientationModel::modelTypes()
+{
+    List<modelType> models(nModelNames);
+    forAll(models, i)
+    {
+        models[i] = modelNames[i].model;
+    }
+    return models;
+}
+
+
+Foam::wordList Foam::fiberOrientationModel::modelTypeSpellings
+(
+    const modelType model
+)
+{
+    wordList spellings;
+    for (const nameEntry& e : modelNames)
+    {
+        if (e.model == model)
+        {
+            for (const char* s : e.spellings)
+            {
+                if (s)
+                {
+                    spellings.append(word(s));
+                }
+            }
+        }
+    }
+    return spellings;
+}
+
+
 Foam::fiberOrientationModel::modelType
 Foam::fiberOrientationModel::modelTypeFromName(const word& name)
 {
@@ -58,39 +113,26 @@ Foam::fiberOrientationModel::modelTypeFromName(const word& name)
     {
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     }
-    if (lower == "ft" || lower == "folgar-tucker" || lower == "folgartucker")
+    for (const nameEntry& e : modelNames)
     {
-        return modelType::FT;
-    }
-    if (lower == "rsc")
-    {
-        return modelType::RSC;
-    }
-    if (lower == "ard-rsc" || lower == "ardrsc" || lower == "ard_rsc")
-    {
-        return modelType::ARD_RSC;
-    }
-    if (lower == "jeffery")
-    {
-        return modelType::Jeffery;
-    }
-    if (lower == "mrd")
-    {
-        return modelType::MRD;
-    }
-    if (lower == "iard-rpr" || lower == "iardrpr" || lower == "iard_rpr")
-    {
-        return modelType::iARD_RPR;
-    }
-    if (lower == "pard-rpr" || lower == "pardrpr" || lower == "pard_rpr")
-    {
-        return modelType::pARD_RPR;
+        for (const char* s : e.spellings)
+        {
+            if (s && lower == s)
+            {
+                return e.model;
+            }
+        }
     }
 
+    std::string valid;
+    for (const nameEntry& e : modelNames)
+    {
+        valid += ' ';
+        valid += e.name;
+    }
     FatalErrorInFunction
         << "Unknown fiber orientation model '" << name << "'" << nl
-        << "    Valid models: FT RSC ARD-RSC MRD iARD-RPR pARD-RPR Jeffery"
-        << " (case-insensitive)"
+        << "    Valid models:" << valid.c_str() << " (case-insensitive)"
         << exit(FatalError);
 
     return modelType::FT;
@@ -99,15 +141,12 @@ Foam::fiberOrientationModel::modelTypeFromName(const word& name)
 
 Foam::word Foam::fiberOrientationModel::modelTypeName(const modelType model)
 {
-    switch (model)
+    for (const nameEntry& e : modelNames)
     {
-        case modelType::Jeffery: return "Jeffery";
-        case modelType::FT: return "FT";
-        case modelType::RSC: return "RSC";
-        case modelType::ARD_RSC: return "ARD-RSC";
-        case modelType::MRD: return "MRD";
-        case modelType::iARD_RPR: return "iARD-RPR";
-        case modelType::pARD_RPR: return "pARD-RPR";
+        if (e.model == model)
+        {
+            return e.name;
+        }
     }
     return "unknown";
 }

@@ -76,8 +76,8 @@ Usage
         beta        | RPR coefficient >= 0 in s   | no (iARD-RPR, pARD-RPR) | 0
     \endtable
 
-    Model names are case-insensitive (foamfit's TOML uses ft, rsc, ard-rsc,
-    mrd, iard-rpr, pard-rpr).
+    Model names are case-insensitive; the accepted spellings are the name
+    table in fiberOrientationModel.C (foamfitFiberRates -models lists it).
 
 SourceFiles
     fiberOrientationModel.C
@@ -129,6 +129,27 @@ public:
 
 
 private:
+
+    // Private data types
+
+        //- A row of the model name table: the model, the name foamfit
+        //  writes, every accepted spelling in lower case (nullptr: none)
+        struct nameEntry
+        {
+            modelType model;
+            const char* name;
+            const char* spellings[3];
+        };
+
+
+    // Private static data
+
+        //- The model name table (the only place the names are spelt)
+        static const nameEntry modelNames[];
+
+        //- Its number of rows
+        static const int nModelNames;
+
 
     // Private data
 
@@ -210,11 +231,19 @@ public:
 
     // Static Member Functions
 
-        //- Model from its name (case-insensitive: FT, RSC, ARD-RSC, Jeffery)
+        //- Model from its name (case-insensitive; any spelling of the
+        //  name table, FatalError listing the names otherwise)
         static modelType modelTypeFromName(const word& name);
 
-        //- The canonical name of a model
+        //- The canonical name of a model (what foamfit writes)
         static word modelTypeName(const modelType model);
+
+        //- Every model, in the order of the name table
+        static List<modelType> modelTypes();
+
+        //- The spellings modelTypeFromName accepts for a model, in lower
+        //  case (matched case-insensitively)
+        static wordList modelTypeSpellings(const modelType model);
 
         //- Shape factor of a spheroid of aspect ratio r
         static scalar shapeFactor(const scalar aspectRatio);

@@ -13,8 +13,8 @@ Group
 Description
     Transports the second-order fiber orientation tensor A (a
     volSymmTensorField) with the flow and evolves it with a fiber orientation
-    model (Folgar-Tucker, RSC or ARD-RSC with the IBOF5 closure, see
-    Foam::fiberOrientationModel):
+    model (Foam::fiberOrientationModel: FT, RSC, ARD-RSC, MRD, iARD-RPR,
+    pARD-RPR or Jeffery, with the IBOF5 closure):
 
     \verbatim
         dA/dt + u.grad(A) = DA/Dt|model (A, L),    L_ij = du_i/dx_j
@@ -171,17 +171,14 @@ Usage
         U            | Name of the velocity field         | no       | U
         phi          | Name of the flux field             | no       | phi
         rho          | Density field (mass flux phi only) | no       | rho
-        model        | FT, RSC, ARD-RSC (or Jeffery)      | yes      |
-        aspectRatio  | Effective aspect ratio (or xi)     | either   |
-        xi           | Shape factor (or aspectRatio)      | either   |
-        CI           | Interaction coefficient            | FT, RSC  |
-        kappa        | Strain reduction factor            | RSC, ARD-RSC |
-        b            | ARD coefficients (b1 .. b5)        | ARD-RSC  |
         projection   | Clip negative eigenvalues, renormalise | no   | off
         maxStrainPerSubstep | Largest strain dt*mag(L) per RK4 sub-step of the source (0: off) | no | 0
         maxCourant   | Largest Courant number per orientation cycle (0: off) | no | 0
         schemesField | Field name used for schemes/solver | no       | field
     \endtable
+
+    and the model's entries (model, aspectRatio or xi, CI, kappa, b, D, CM,
+    Omega, alpha, beta), whose table is Foam::fiberOrientationModel's.
 
     The usual function object controls (executeControl, writeControl, ...)
     apply; with the default writeControl (every time step) A is written at
