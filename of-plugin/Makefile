@@ -39,6 +39,7 @@ LIB_SRCS := \
     core/fiberEigen.C \
     core/IBOF5.C \
     core/fiberOrientationModel.C \
+    core/fiberStress.C \
     functionObjects/fiberOrientation/fiberOrientation.C \
     functionObjects/thermosetEnergy/thermosetEnergy.C \
     fvOptions/anisotropicViscosity/anisotropicViscosity.C \

@@ -7,12 +7,10 @@ License
 \*---------------------------------------------------------------------------*/
 
 #include "anisotropicViscosity.H"
-#include "IBOF5.H"
 #include "fvMatrices.H"
 #include "fvcDiv.H"
 #include "fvcGrad.H"
 #include "IOdictionary.H"
-#include "mathematicalConstants.H"
 #include "addToRunTimeSelectionTable.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
@@ -32,18 +30,6 @@ namespace fv
 }
 }
 
-const Foam::scalar Foam::fv::anisotropicViscosity::phiMax =
-    Foam::constant::mathematical::pi/Foam::sqrt(12.0);
-
-const Foam::Enum<Foam::fv::anisotropicViscosity::viscosityForm>
-Foam::fv::anisotropicViscosity::viscosityFormNames
-({
-    { viscosityForm::printed, "printed" },
-    { viscosityForm::consistent, "consistent" },
-    { viscosityForm::dinhArmstrong, "dinhArmstrong" },
-});
-
-
 // * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * * //
 
 void Foam::fv::anisotropicViscosity::readCoeffs()
@@ -57,17 +43,18 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     volumeFraction_ = coeffs_.get<scalar>("volumeFraction");
     aspectRatio_ = coeffs_.get<scalar>("aspectRatio");
-    form_ = viscosityFormNames.lookupOrDefault
+    form_ = fiberStress::viscosityFormNames.lookupOrDefault
     (
         "viscosityForm",
         coeffs_,
         viscosityForm::printed
     );
 
-    if (!(volumeFraction_ >= 0 && volumeFraction_ < phiMax))
+    if (!(volumeFraction_ >= 0 && volumeFraction_ < fiberStress::phiMax))
     {
         FatalIOErrorInFunction(coeffs_)
-            << "volumeFraction must be in [0, pi/sqrt(12) = " << phiMax
+            << "volumeFraction must be in [0, pi/sqrt(12) = "
+            << fiberStress::phiMax
             << "), got " << volumeFraction_ << exit(FatalIOError);
     }
     if (!(aspectRatio_ >= 1 && aspectRatio_ < GREAT))
@@ -113,7 +100,7 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
         Info<< indent << "anisotropicViscosity " << name_ << ": field "
             << AName_ << ", phi " << volumeFraction_ << ", r "
-            << aspectRatio_ << ", " << viscosityFormNames[form_]
+            << aspectRatio_ << ", " << fiberStress::viscosityFormNames[form_]
             << " form, matrix viscosity from the field "
             << nuFieldName_ << ", implicit viscosity " << implicitFactor_
             << "*" << nuFieldName_ << " (kinematic)" << endl;
@@ -158,48 +145,9 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     Info<< indent << "anisotropicViscosity " << name_ << ": field " << AName_
         << ", phi " << volumeFraction_ << ", r " << aspectRatio_
-        << ", " << viscosityFormNames[form_] << " form"
+        << ", " << fiberStress::viscosityFormNames[form_] << " form"
         << ", nu " << nuM_ << ": eta11 " << eta11_ << ", eta12 " << eta12_
         << ", eta23 " << eta23_ << " (kinematic)" << endl;
-}
-
-
-void Foam::fv::anisotropicViscosity::pipesViscosities
-(
-    const scalar nuM,
-    scalar& eta11,
-    scalar& eta12,
-    scalar& eta23
-) const
-{
-    // Kinematic: all three scale with the matrix viscosity. The same
-    // arithmetic as foamfit's material::directional_viscosities.
-    if (form_ == viscosityForm::dinhArmstrong)
-    {
-        // N = 4 phi r^2/(3 ln(pi/phi)); 0 without fibers
-        const scalar N =
-            volumeFraction_ > 0
-          ? 4*volumeFraction_*aspectRatio_*aspectRatio_
-           /(3*Foam::log(constant::mathematical::pi/volumeFraction_))
-          : 0;
-        eta11 = nuM*(3 + N);
-        eta12 = nuM;
-        eta23 = nuM;
-        return;
-    }
-
-    // Eq. 11
-    const scalar f = volumeFraction_/phiMax;
-    const scalar sf = Foam::sqrt(f);
-    eta11 = nuM*volumeFraction_/2*(sf/(1 - sf))*sqr(aspectRatio_);
-    eta12 = nuM/2*(2 - sf)/(1 - sf);
-    eta23 = nuM/sqr(1 - f);
-    if (form_ == viscosityForm::consistent)
-    {
-        // The matrix's Trouton viscosity: eq. 10's eta11 is the whole
-        // extensional viscosity, eq. 11's the fibers' increase
-        eta11 += 3*nuM;
-    }
 }
 
 
@@ -263,37 +211,6 @@ Foam::fv::anisotropicViscosity::orientationField() const
 }
 
 
-Foam::symmTensor Foam::fv::anisotropicViscosity::extraStress
-(
-    const symmTensor& A,
-    const tensor& gradU,
-    const scalar eta11,
-    const scalar eta12,
-    const scalar eta23,
-    const scalar nuImplicit
-)
-{
-    // D is the same for L and L^T = grad(U)
-    const symmTensor D = symm(gradU);
-    const scalar trD = tr(D);
-    const symmTensor A4D = IBOF5::contract(A, D);
-
-    const scalar c1 = eta11 - 4*eta12 + eta23;
-    const scalar c2 = eta23 - eta11/3;
-    const scalar c3 = eta12 - eta23;
-    const scalar c4 = eta11/9 - eta23;
-
-    const symmTensor tau =
-        c1*A4D
-      + c2*(trD*A + (A && D)*symmTensor::I)
-      + 2*c3*twoSymm(A & D)
-      + c4*trD*symmTensor::I
-      + 2*eta23*D;
-
-    return tau - 2*nuImplicit*dev(D);
-}
-
-
 Foam::tmp<Foam::volSymmTensorField>
 Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
 {
@@ -333,7 +250,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
         const tensorField& gradUi = gradU.primitiveField();
         forAll(taui, celli)
         {
-            taui[celli] = extraStress
+            taui[celli] = fiberStress::extraStress
             (
                 Ai[celli], gradUi[celli],
                 eta11_, eta12_, eta23_, nuImplicit_
@@ -347,7 +264,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
             const fvPatchTensorField& gradUp = gradU.boundaryField()[patchi];
             forAll(taup, facei)
             {
-                taup[facei] = extraStress
+                taup[facei] = fiberStress::extraStress
                 (
                     Ap[facei], gradUp[facei],
                     eta11_, eta12_, eta23_, nuImplicit_
@@ -379,7 +296,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
         forAll(taui, celli)
         {
             pipesViscosities(nuM[celli], e11, e12, e23);
-            taui[celli] = extraStress
+            taui[celli] = fiberStress::extraStress
             (
                 Ai[celli], gradUi[celli],
                 e11, e12, e23, implicitFactor_*nuM[celli]
@@ -395,7 +312,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
             forAll(taup, facei)
             {
                 pipesViscosities(nuMp[facei], e11, e12, e23);
-                taup[facei] = extraStress
+                taup[facei] = fiberStress::extraStress
                 (
                     Ap[facei], gradUp[facei],
                     e11, e12, e23, implicitFactor_*nuMp[facei]

@@ -152,7 +152,7 @@ SourceFiles
 
 #include "fvOption.H"
 #include "volFields.H"
-#include "Enum.H"
+#include "fiberStress.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -169,21 +169,11 @@ class anisotropicViscosity
 :
     public option
 {
-public:
+    // Private data types
 
-    //- How eq. 11 feeds eq. 10 (see Description)
-    enum class viscosityForm
-    {
-        printed,
-        consistent,
-        dinhArmstrong
-    };
+        //- How eq. 11 feeds eq. 10 (see Description)
+        typedef fiberStress::viscosityForm viscosityForm;
 
-    //- Names of the viscosity forms
-    static const Enum<viscosityForm> viscosityFormNames;
-
-
-private:
 
     // Private data
 
@@ -233,31 +223,26 @@ private:
         void readCoeffs();
 
         //- The directional viscosities of eq. 10 (eq. 11 in form_) for the
-        //  kinematic matrix viscosity nuM
+        //  kinematic matrix viscosity nuM (fiberStress)
         void pipesViscosities
         (
             const scalar nuM,
             scalar& eta11,
             scalar& eta12,
             scalar& eta23
-        ) const;
+        ) const
+        {
+            fiberStress::directionalViscosities
+            (
+                form_, nuM, volumeFraction_, aspectRatio_, eta11, eta12, eta23
+            );
+        }
 
         //- Resolve nuImplicit from transportProperties if not given
         void resolveNuImplicit();
 
         //- The registered orientation field (read and registered if absent)
         const volSymmTensorField& orientationField() const;
-
-        //- tau(A, D) - 2 nuImplicit dev(D) for one point (kinematic)
-        static symmTensor extraStress
-        (
-            const symmTensor& A,
-            const tensor& gradU,
-            const scalar eta11,
-            const scalar eta12,
-            const scalar eta23,
-            const scalar nuImplicit
-        );
 
         //- Register (first call) or update the copy of tauFiber
         void storeStress(const volSymmTensorField& tau) const;
@@ -276,12 +261,6 @@ public:
 
     //- Runtime type information
     TypeName("anisotropicViscosity");
-
-
-    // Static data
-
-        //- Maximum fiber volume fraction (hexagonal packing), pi/sqrt(12)
-        static const scalar phiMax;
 
 
     // Constructors
