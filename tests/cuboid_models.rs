@@ -7,6 +7,8 @@
 mod common;
 
 use common::{foamfit, ok, openfoam_ready, s};
+use foamfit::numerics::model::ModelKind;
+use foamfit::openfoam::plugin::model_name;
 
 #[test]
 fn new_models_run_in_openfoam_and_match_the_rust() {
@@ -54,11 +56,7 @@ fn new_models_run_in_openfoam_and_match_the_rust() {
             "newtonian",
         ]));
         let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap();
-        let plugin_name = match name {
-            "mrd" => "MRD",
-            "iard-rpr" => "iARD-RPR",
-            _ => "pARD-RPR",
-        };
+        let plugin_name = model_name(model.parse::<ModelKind>().expect("a model name"));
         assert!(
             control.lines().any(|l| {
                 let t: Vec<&str> = l.split_whitespace().collect();

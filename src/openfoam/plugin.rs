@@ -1,6 +1,7 @@
 //! The contract between foamfit and its OpenFOAM plugin (`of-plugin/`): the plugin's
-//! dictionaries as typed values, the plugin's model names, and the one rule for the
-//! viscosity the solver treats implicitly.
+//! dictionaries as typed values, the plugin's model names, the fiber stress its
+//! `anisotropicViscosity` fvOption adds, and the one rule for the viscosity the solver
+//! treats implicitly.
 //!
 //! * [`FiberOrientation`]: the `fiberOrientation` function object (`system/controlDict`);
 //! * [`AnisotropicViscosity`]: the `anisotropicViscosity` fvOption (`constant/fvOptions`);
@@ -15,6 +16,7 @@
 
 use crate::numerics::material::{directional_viscosities, PipesViscosities, ViscosityForm};
 use crate::numerics::model::{ModelKind, ModelSpec};
+use crate::numerics::tensor::{SymTensor, Tensor4};
 use crate::numerics::thermoset::{CastroMacosko, KamalSourour};
 use crate::openfoam::format::dict::{Dict, Value};
 use crate::openfoam::format::error::FoamError;
@@ -22,7 +24,9 @@ use crate::openfoam::format::field::read_dict;
 use crate::openfoam::format::parse::{EntryValue, FoamDict, TokenKind};
 
 /// The plugin's model names: (kind, the name foamfit writes, every spelling the plugin
-/// accepts, lower case; `fiberOrientationModel::modelTypeFromName`).
+/// accepts, lower case). The C++ has the same table (`modelNames` in
+/// `of-plugin/core/fiberOrientationModel.C`); `tests/plugin_contract.rs` compares the two
+/// through `foamfitFiberRates -models` and `-model`.
 const MODEL_NAMES: [(ModelKind, &str, &[&str]); 7] = [
     (ModelKind::Jeffery, "Jeffery", &["jeffery"]),
     (
@@ -58,6 +62,16 @@ pub fn model_name(kind: ModelKind) -> &'static str {
         .expect("every model kind has a plugin name")
 }
 
+/// Every spelling of `kind` the plugin accepts, in lower case (it matches
+/// case-insensitively); the first is [`model_name`]'s in lower case.
+pub fn model_spellings(kind: ModelKind) -> &'static [&'static str] {
+    MODEL_NAMES
+        .iter()
+        .find(|(k, _, _)| *k == kind)
+        .map(|(_, _, s)| *s)
+        .expect("every model kind has a plugin name")
+}
+
 /// The model a `model` entry names, as the plugin reads it (case-insensitive).
 pub fn model_from_name(name: &str) -> Option<ModelKind> {
     let lower = name.to_ascii_lowercase();
@@ -65,6 +79,51 @@ pub fn model_from_name(name: &str) -> Option<ModelKind> {
         .iter()
         .find(|(_, _, spellings)| spellings.contains(&lower.as_str()))
         .map(|(k, _, _)| *k)
+}
+
+/// The suspension's viscous stress of eqs. 9-10, `tau_ij = eta_ijkl D_kl`, for the
+/// directional viscosities `eta` (eq. 11 in a [`ViscosityForm`]), the orientation `a`, its
+/// fourth-order tensor `a4` (the plugin: IBOF5) and the rate of deformation `d`:
+/// `tau = c1 A4:D + c2 (tr(D) A + (A:D) I) + 2 c3 (A.D + D.A) + c4 tr(D) I + 2 eta23 D`
+/// with `c1 = eta11 - 4 eta12 + eta23`, `c2 = eta23 - eta11/3`, `c3 = eta12 - eta23`,
+/// `c4 = eta11/9 - eta23` (the plugin's `fiberStress::extraStress` before the implicit
+/// part is taken off). The `tr(D)` terms vanish for an incompressible flow.
+pub fn fiber_stress(
+    eta: &PipesViscosities,
+    a: &SymTensor,
+    a4: &Tensor4,
+    d: &SymTensor,
+) -> SymTensor {
+    let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
+    let c2 = eta.eta23 - eta.eta11 / 3.0;
+    let c3 = eta.eta12 - eta.eta23;
+    let c4 = eta.eta11 / 9.0 - eta.eta23;
+    let tr_d = d.trace();
+    a4.ddot(d)
+        .scale(c1)
+        .add(
+            &a.scale(tr_d)
+                .add(&SymTensor::IDENTITY.scale(a.ddot(d)))
+                .scale(c2),
+        )
+        // A.D + D.A = 2 sym(A.D)
+        .add(&a.dot_sym(d).scale(4.0 * c3))
+        .add(&SymTensor::IDENTITY.scale(c4 * tr_d))
+        .add(&d.scale(2.0 * eta.eta23))
+}
+
+/// What the `anisotropicViscosity` fvOption adds to the momentum equation explicitly
+/// (its `tauFiber`, before the phase weighting): [`fiber_stress`] minus the part
+/// `2 nu_implicit dev(D)` the solver treats implicitly.
+pub fn explicit_fiber_stress(
+    eta: &PipesViscosities,
+    a: &SymTensor,
+    a4: &Tensor4,
+    d: &SymTensor,
+    nu_implicit: f64,
+) -> SymTensor {
+    let dev_d = d.sub(&SymTensor::IDENTITY.scale(d.trace() / 3.0));
+    fiber_stress(eta, a, a4, d).sub(&dev_d.scale(2.0 * nu_implicit))
 }
 
 /// Factor on [`max_directional_viscosity`] for the implicit viscosity. The bound holds
@@ -705,7 +764,6 @@ impl ThermosetEnergy {
 mod tests {
     use super::*;
     use crate::numerics::closure::ClosureKind;
-    use crate::numerics::tensor::{SymTensor, Tensor4};
     use crate::openfoam::format::dict::FoamFileWriter;
     use crate::openfoam::format::parse::parse_bytes;
     use std::path::Path;
@@ -725,13 +783,15 @@ mod tests {
 
     #[test]
     fn model_names_round_trip_and_take_the_plugins_spellings() {
-        for kind in [
-            ModelKind::Jeffery,
-            ModelKind::FolgarTucker,
-            ModelKind::Rsc,
-            ModelKind::ArdRsc,
-        ] {
+        for kind in ModelKind::ALL {
             assert_eq!(model_from_name(model_name(kind)), Some(kind));
+            assert_eq!(
+                model_spellings(kind)[0],
+                model_name(kind).to_ascii_lowercase()
+            );
+            for s in model_spellings(kind) {
+                assert_eq!(model_from_name(&s.to_ascii_uppercase()), Some(kind));
+            }
         }
         assert_eq!(
             model_from_name("Folgar-Tucker"),
@@ -1074,5 +1134,44 @@ mod tests {
             "IBOF5 reaches {ibof_ratio} x the bound"
         );
         eprintln!("IBOF5: largest effective viscosity / bound = {ibof_ratio:.4}");
+    }
+    #[test]
+    fn fiber_stress_is_eq_10_contracted() {
+        // Random exact states, IBOF5 and exact A4, deformations with and without a trace
+        // (the tr(D) terms), every viscosity form: the contracted form against the full
+        // index sum of eqs. 9-10.
+        let mut rng = Lcg(5);
+        for form in ViscosityForm::ALL {
+            let eta = directional_viscosities(form, 0.7, 0.15, 18.0);
+            for n in 0..300 {
+                let k = 1 + n % 4;
+                let ps: Vec<[f64; 3]> = (0..k).map(|_| rng.unit()).collect();
+                let ws = vec![1.0 / k as f64; k];
+                let (a, exact_a4) = exact(&ps, &ws);
+                let mut d = rng.traceless();
+                if n % 2 == 1 {
+                    let t = 2.0 * rng.next() - 1.0;
+                    (0..3).for_each(|i| d[i][i] += t);
+                }
+                let ds = SymTensor([d[0][0], d[0][1], d[0][2], d[1][1], d[1][2], d[2][2]]);
+                for a4 in [exact_a4, ClosureKind::Ibof5.build().a4(&a)] {
+                    let full = tau(&eta, &a, &a4, &d);
+                    let full = SymTensor([
+                        full[0][0], full[0][1], full[0][2], full[1][1], full[1][2], full[2][2],
+                    ]);
+                    let scale = full.0.iter().fold(eta.eta11, |m, x| m.max(x.abs()));
+                    let got = fiber_stress(&eta, &a, &a4, &ds);
+                    assert!(
+                        got.max_abs_diff(&full) <= 1e-13 * scale,
+                        "{form}: {got:?} vs {full:?}"
+                    );
+                    // The explicit part: the implicit 2 nu dev(D) off, the rest unchanged.
+                    let nu = 3.0;
+                    let explicit = explicit_fiber_stress(&eta, &a, &a4, &ds, nu);
+                    let dev = ds.sub(&SymTensor::IDENTITY.scale(ds.trace() / 3.0));
+                    assert!(explicit.add(&dev.scale(2.0 * nu)).max_abs_diff(&got) <= 1e-13 * scale);
+                }
+            }
+        }
     }
 }
