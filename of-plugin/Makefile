@@ -40,6 +40,7 @@ LIB_SRCS := \
     core/IBOF5.C \
     core/fiberOrientationModel.C \
     core/fiberStress.C \
+    core/matrixImplicitFactor.C \
     functionObjects/fiberOrientation/fiberOrientation.C \
     functionObjects/thermosetEnergy/thermosetEnergy.C \
     fvOptions/anisotropicViscosity/anisotropicViscosity.C \

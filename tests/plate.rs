@@ -293,10 +293,13 @@ fn physics_switches_write_matching_dictionaries() {
         if thermal {
             assert_eq!(model, "castroMacosko", "{what}");
             assert_eq!(energy.as_deref(), Some("thermosetEnergy"), "{what}");
+            // The implicit factor in one place, castroMacosko's: the fvOption and
+            // thermosetEnergy read it from there (matrixImplicitFactor)
             let cm = foam_number(&tp, "melt/castroMacoskoCoeffs/implicitFactor");
-            let en = foam_number(&cd, "functions/thermosetEnergy1/implicitFactor");
-            assert!(
-                (cm - k).abs() <= FOAM_DIGITS * k && (en - k).abs() <= FOAM_DIGITS * k,
+            assert!((cm - k).abs() <= FOAM_DIGITS * k, "{what}");
+            assert_eq!(
+                foam_entry(&cd, "functions/thermosetEnergy1/implicitFactor"),
+                None,
                 "{what}"
             );
             if anisotropic {
@@ -304,8 +307,11 @@ fn physics_switches_write_matching_dictionaries() {
                     foam_entry(&fv, &format!("{coeffs}/nuField")).as_deref(),
                     Some("nuMatrix")
                 );
-                let fk = foam_number(&fv, &format!("{coeffs}/implicitFactor"));
-                assert!((fk - k).abs() <= FOAM_DIGITS * k, "{what}");
+                assert_eq!(
+                    foam_entry(&fv, &format!("{coeffs}/implicitFactor")),
+                    None,
+                    "{what}"
+                );
             }
         } else {
             assert_eq!(model, "Newtonian", "{what}");
@@ -356,7 +362,8 @@ fn viscosity_form_reaches_the_fv_option() {
             "{form}: implicit factor {} vs {expected}",
             rec.implicit_factor
         );
-        let fk = foam_number(&fv, &format!("{coeffs}/implicitFactor"));
+        let tp = dir.path().join("constant/transportProperties");
+        let fk = foam_number(&tp, "melt/castroMacoskoCoeffs/implicitFactor");
         assert!((fk - expected).abs() <= FOAM_DIGITS * expected, "{form}");
         factors.push(rec.implicit_factor);
     }

@@ -783,6 +783,32 @@ fn castro_macosko_matches_the_rust_model_cellwise() {
     assert!(n_capped >= 4 && n_thinned >= 8 && n_t_matters >= 16);
 }
 
+/// A non-uniform, physical A (trace 1, positive) as `0/A` of the Couette case, so that
+/// the fiber stress has a divergence and changes U.
+fn write_couette_a(dir: &Path) {
+    let mut a = Vec::new();
+    for c in 0..NX * NY {
+        let x = ((c * 7919) % 97) as f64 / 97.0;
+        let y = ((c * 104_729) % 89) as f64 / 89.0;
+        let (a11, a22) = (0.2 + 0.6 * x, 0.8 * (1.0 - (0.2 + 0.6 * x)) * y);
+        let a33 = 1.0 - a11 - a22;
+        let a12 = 0.3 * (a11 * a22).sqrt() * (2.0 * y - 1.0);
+        a.push(format!("({a11:?} {a12:?} 0 {a22:?} 0 {a33:?})"));
+    }
+    let bc = couette_boundary();
+    write(
+        dir,
+        "0/A",
+        "volSymmTensorField",
+        &format!(
+            "dimensions [0 0 0 0 0 0 0];\ninternalField nonuniform List<symmTensor> {}\n(\n{}\n);\n\
+             boundaryField\n{{\n{bc}\n}}\n",
+            a.len(),
+            a.join("\n")
+        ),
+    );
+}
+
 /// Runs the Couette case with non-uniform A, the solver's implicit viscosity
 /// `nu_implicit` and the fvOption coefficients `matrix` (the matrix viscosity entries);
 /// `nu_field` is written to 0/nuMatrix and registered by readFields when given. Returns
@@ -813,29 +839,7 @@ fn couette_with_fibers(matrix: &str, nu_implicit: f64, nu_field: Option<f64>) ->
              volumeFraction 0.1;\n        aspectRatio 22.16;\n        {matrix}\n    }}\n}}\n"
         ),
     );
-    // A non-uniform, physical A (trace 1, positive), so that the fiber stress has a
-    // divergence and changes U
-    let mut a = Vec::new();
-    for c in 0..NX * NY {
-        let x = ((c * 7919) % 97) as f64 / 97.0;
-        let y = ((c * 104_729) % 89) as f64 / 89.0;
-        let (a11, a22) = (0.2 + 0.6 * x, 0.8 * (1.0 - (0.2 + 0.6 * x)) * y);
-        let a33 = 1.0 - a11 - a22;
-        let a12 = 0.3 * (a11 * a22).sqrt() * (2.0 * y - 1.0);
-        a.push(format!("({a11:?} {a12:?} 0 {a22:?} 0 {a33:?})"));
-    }
-    let bc = couette_boundary();
-    write(
-        dir,
-        "0/A",
-        "volSymmTensorField",
-        &format!(
-            "dimensions [0 0 0 0 0 0 0];\ninternalField nonuniform List<symmTensor> {}\n(\n{}\n);\n\
-             boundaryField\n{{\n{bc}\n}}\n",
-            a.len(),
-            a.join("\n")
-        ),
-    );
+    write_couette_a(dir);
     if let Some(v) = nu_field {
         write(
             dir,
@@ -897,6 +901,191 @@ fn anisotropic_viscosity_nu_field_equals_the_constant() {
         "the fiber stress does not act: max |U_y| = {uy:e}"
     );
     assert!(d_other > 1e-6, "the nuField value is not used: {d_other:e}");
+}
+
+// ---------------------------------------------------------------------------------------
+// (c') the implicit factor in one place
+
+/// The curing Couette case with all three parts, its dictionaries written by foamfit's
+/// contract types: castroMacosko with `implicitFactor k`, the fiber option with `nuField
+/// nuMatrix` and `option_k`, thermosetEnergy with `nuMatrix`, `tauFiber` and `energy_k`
+/// (None: no entry). Returns whether pimpleFoam succeeded, its log and the final U, T,
+/// cure and nuMatrix.
+fn curing_couette(
+    k: f64,
+    option_k: Option<f64>,
+    energy_k: Option<f64>,
+) -> (bool, String, Vec<Vec<f64>>) {
+    use foamfit::openfoam::plugin::{
+        AnisotropicViscosity, CastroMacoskoDict, MatrixViscosity, PhaseThermal, ThermosetEnergy,
+    };
+    let (dt, steps) = (1e-3, 3);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    couette_case(
+        dir,
+        dt * steps as f64,
+        dt,
+        "",
+        "div(tauFiber) Gauss linear; div(phi,T) Gauss upwind; div(phi,cure) Gauss upwind;",
+    );
+    let energy = ThermosetEnergy {
+        libs: vec![],
+        phase: None,
+        implicit_factor: energy_k,
+        viscous_heating: true,
+        melt: PhaseThermal {
+            rho: RHO_MELT,
+            cp: CP_MELT,
+            lambda: 0.5,
+        },
+        air: None,
+        cure: box_kinetics(),
+    };
+    let file = |object: &str, location: &str, body: Dict| {
+        FoamFileWriter::new("dictionary", object)
+            .location(location)
+            .body(body)
+            .write(&dir.join(location).join(object))
+            .unwrap()
+    };
+    file(
+        "controlDict",
+        "system",
+        Dict::new()
+            .raw(format!(
+                "application pimpleFoam;\n{CONTROL_HEAD}endTime {:?};\ndeltaT {dt:?};\n\
+                 writeControl timeStep;\nwriteInterval {steps};\npurgeWrite 0;",
+                dt * steps as f64
+            ))
+            .sub("functions", Dict::new().sub("thermoset", energy.to_dict())),
+    );
+    let fv_solution = fs::read_to_string(dir.join("system/fvSolution")).unwrap();
+    fs::write(
+        dir.join("system/fvSolution"),
+        fv_solution.replace(
+            "solvers\n{\n",
+            "solvers\n{\n    \"(T|cure)\" { solver PBiCGStab; preconditioner DILU; \
+             tolerance 1e-14; relTol 0; }\n",
+        ),
+    )
+    .unwrap();
+    let viscosity = CastroMacoskoDict {
+        model: castro_macosko(),
+        rho: RHO_MELT,
+        implicit_factor: k,
+        t_default: T0,
+    };
+    file(
+        "transportProperties",
+        "constant",
+        Dict::new()
+            .entry(
+                "transportModel",
+                foamfit::openfoam::format::dict::Value::word("castroMacosko"),
+            )
+            .sub("castroMacoskoCoeffs", viscosity.to_dict()),
+    );
+    let option = AnisotropicViscosity {
+        fields: vec!["U".into()],
+        a: "A".into(),
+        volume_fraction: 0.1,
+        aspect_ratio: 22.16,
+        phase: None,
+        matrix: MatrixViscosity::Field {
+            nu_field: "nuMatrix",
+            implicit_factor: option_k,
+        },
+        viscosity_form: ViscosityForm::Printed,
+    };
+    file(
+        "fvOptions",
+        "constant",
+        Dict::new().sub("fiberViscosity", option.to_dict()),
+    );
+    write_couette_a(dir);
+    let bc = couette_boundary();
+    write(
+        dir,
+        "0/T",
+        "volScalarField",
+        &scalar_field("[0 0 0 1 0 0 0]", &[T0], &bc),
+    );
+    write(
+        dir,
+        "0/cure",
+        "volScalarField",
+        &scalar_field("[0 0 0 0 0 0 0]", &[0.05], &bc),
+    );
+    run(dir, "blockMesh", &[]);
+    let (ok, log) = launch(dir, "pimpleFoam", &[], &[]);
+    let mut fields = Vec::new();
+    if ok {
+        let end = dir.join(format!("{}", dt * steps as f64));
+        let u = read_vector_field(&end.join("U")).unwrap();
+        fields.push(u.iter().flatten().copied().collect());
+        for f in ["T", "cure", "nuMatrix"] {
+            fields.push(read_scalar_field(&end.join(f)).unwrap());
+        }
+    }
+    (ok, log, fields)
+}
+
+/// The implicit factor is given once, in castroMacoskoCoeffs (what foamfit writes): the
+/// fiber option and thermosetEnergy read it from the viscosity model and the run is
+/// bit for bit the one with the factor in all three dictionaries; a disagreeing entry
+/// in either stops the run.
+#[test]
+fn implicit_factor_is_given_once() {
+    if !openfoam_ready("thermal plugin", "implicit_factor_is_given_once") {
+        return;
+    }
+    let k = 5.0;
+    let (ok, log3, three) = curing_couette(k, Some(k), Some(k));
+    assert!(ok, "all three given:\n{log3}");
+    let (ok, log1, once) = curing_couette(k, None, None);
+    assert!(ok, "castroMacosko's only:\n{log1}");
+    assert!(
+        log1.contains(
+            "anisotropicViscosity fiberViscosity: implicit viscosity 5*nuMatrix \
+             (implicitFactor(nuMatrix) of the viscosity model)"
+        ),
+        "{log1}"
+    );
+    for (name, (a, b)) in ["U", "T", "cure", "nuMatrix"]
+        .iter()
+        .zip(three.iter().zip(once.iter()))
+    {
+        assert!(
+            a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name} differs between the factor in three places and in one"
+        );
+    }
+    // The parts act: the fiber stress drives a flow across the gap, the viscous heating
+    // (which counts the implicit part k nuMatrix) warms the melt
+    let uy = three[0].chunks(3).map(|u| u[1].abs()).fold(0.0, f64::max);
+    let dt_max = three[1].iter().map(|t| t - T0).fold(0.0, f64::max);
+    println!(
+        "implicit factor once: U, T, cure, nuMatrix bit-identical to the factor in three \
+         dictionaries; max |U_y| {uy:.3e} m/s, max dT {dt_max:.3e} K"
+    );
+    assert!(uy > 1e-9 && dt_max > 0.0, "{uy} {dt_max}");
+
+    for (what, option_k, energy_k) in [
+        ("anisotropicViscosity fiberViscosity", Some(k + 0.5), None),
+        ("thermosetEnergy thermoset", None, Some(k + 0.5)),
+    ] {
+        let (ok, log, _) = curing_couette(k, option_k, energy_k);
+        let line = log
+            .lines()
+            .find(|l| l.contains(&format!("{what}: implicitFactor 5.5 disagrees")))
+            .unwrap_or_else(|| panic!("{what}: no FatalError about the factor:\n{log}"));
+        assert!(
+            !ok,
+            "{what}: a disagreeing implicitFactor must stop the run"
+        );
+        println!("stopped with: {}", line.trim());
+    }
 }
 
 // ---------------------------------------------------------------------------------------

@@ -461,10 +461,11 @@ pub enum MatrixViscosity {
     /// `nu` (kinematic, m2/s), and `nuImplicit` (None: the solver's `nu`).
     Constant { nu: f64, nu_implicit: Option<f64> },
     /// `nuField` (a registered kinematic viscosity field, e.g. `castroMacosko`'s
-    /// `nuMatrix`) and `implicitFactor` (the solver's viscosity over the field's).
+    /// `nuMatrix`) and `implicitFactor` (the solver's viscosity over the field's; None:
+    /// the one the field's viscosity model publishes, see [`CastroMacoskoDict`], else 1).
     Field {
         nu_field: &'static str,
-        implicit_factor: f64,
+        implicit_factor: Option<f64>,
     },
 }
 
@@ -517,7 +518,9 @@ impl AnisotropicViscosity {
                 implicit_factor,
             } => {
                 c.push_entry("nuField", Value::word(nu_field));
-                c.push_entry("implicitFactor", implicit_factor);
+                if let Some(k) = implicit_factor {
+                    c.push_entry("implicitFactor", k);
+                }
             }
         }
         Dict::new()
@@ -539,7 +542,7 @@ impl AnisotropicViscosity {
         let matrix = match (c.get_word("nuField"), c.get_f64("nu"), c.get_f64("mu")) {
             (Some("nuMatrix"), None, None) => MatrixViscosity::Field {
                 nu_field: "nuMatrix",
-                implicit_factor: c.get_f64("implicitFactor").unwrap_or(1.0),
+                implicit_factor: c.get_f64("implicitFactor"),
             },
             (Some(f), None, None) => {
                 return Err(bad(format!("nuField '{f}': foamfit knows only nuMatrix")))
@@ -586,7 +589,10 @@ pub struct CastroMacoskoDict {
     pub model: CastroMacosko,
     /// `rho` (kg/m3): `nu = eta/rho`.
     pub rho: f64,
-    /// `implicitFactor`: the solver's viscosity over `nuMatrix` (default 1).
+    /// `implicitFactor`: the solver's viscosity over `nuMatrix` (default 1). The one
+    /// place of the factor: the plugin publishes it as `implicitFactor(nuMatrix)`, and the
+    /// `anisotropicViscosity` fvOption and `thermosetEnergy` read it from there
+    /// (`of-plugin/core/matrixImplicitFactor.H`); their own entry, if given, must agree.
     pub implicit_factor: f64,
     /// `TDefault` (K): the temperature until `T` is registered.
     pub t_default: f64,
@@ -671,8 +677,9 @@ pub struct ThermosetEnergy {
     pub libs: Vec<String>,
     /// `phase`: the melt's VOF phase fraction (interFoam; then `air` is needed).
     pub phase: Option<String>,
-    /// `implicitFactor`: = the castroMacosko and anisotropicViscosity one.
-    pub implicit_factor: f64,
+    /// `implicitFactor` (None: with `nuMatrix`, the castroMacosko one, which foamfit
+    /// writes; given, it must agree with it).
+    pub implicit_factor: Option<f64>,
     pub viscous_heating: bool,
     pub melt: PhaseThermal,
     pub air: Option<PhaseThermal>,
@@ -698,8 +705,11 @@ impl ThermosetEnergy {
             .entry("phi", Value::word("phi"))
             .entry("U", Value::word("U"))
             .entry("nuMatrix", Value::word("nuMatrix"))
-            .entry("tauFiber", Value::word("tauFiber"))
-            .entry("implicitFactor", self.implicit_factor)
+            .entry("tauFiber", Value::word("tauFiber"));
+        if let Some(k) = self.implicit_factor {
+            d.push_entry("implicitFactor", k);
+        }
+        let mut d = d
             .entry(
                 "viscousHeating",
                 Value::word(if self.viscous_heating { "yes" } else { "no" }),
@@ -752,7 +762,7 @@ impl ThermosetEnergy {
                 None => None,
             },
             phase,
-            implicit_factor: d.get_f64("implicitFactor").unwrap_or(1.0),
+            implicit_factor: d.get_f64("implicitFactor"),
             viscous_heating: switch(d, "viscousHeating").unwrap_or(true),
             melt: PhaseThermal::from_dict(d, "melt")?,
             cure,
@@ -863,9 +873,16 @@ mod tests {
             (
                 MatrixViscosity::Field {
                     nu_field: "nuMatrix",
-                    implicit_factor: 3.6,
+                    implicit_factor: Some(3.6),
                 },
                 ViscosityForm::DinhArmstrong,
+            ),
+            (
+                MatrixViscosity::Field {
+                    nu_field: "nuMatrix",
+                    implicit_factor: None,
+                },
+                ViscosityForm::Consistent,
             ),
         ] {
             let av = AnisotropicViscosity {
@@ -898,7 +915,7 @@ mod tests {
         let te = ThermosetEnergy {
             libs: vec!["libfoamfitFiber.so".into()],
             phase: Some("alpha.melt".into()),
-            implicit_factor: 3.6,
+            implicit_factor: None,
             viscous_heating: true,
             melt: PhaseThermal {
                 rho: 1270.0,

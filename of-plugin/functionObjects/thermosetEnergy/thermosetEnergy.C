@@ -7,6 +7,7 @@ License
 \*---------------------------------------------------------------------------*/
 
 #include "thermosetEnergy.H"
+#include "matrixImplicitFactor.H"
 #include "surfaceFields.H"
 #include "fvMatrices.H"
 #include "fvmDdt.H"
@@ -173,6 +174,7 @@ Foam::functionObjects::thermosetEnergy::thermosetEnergy
     nuConst_(0),
     tauFiberName_("tauFiber"),
     implicitFactor_(1),
+    implicitFactorGiven_(false),
     viscousHeating_(true),
     rhoMelt_(0),
     cpMelt_(0),
@@ -208,7 +210,11 @@ bool Foam::functionObjects::thermosetEnergy::read(const dictionary& dict)
     dict.readIfPresent("phi", phiName_);
     dict.readIfPresent("U", UName_);
     dict.readIfPresent("tauFiber", tauFiberName_);
-    implicitFactor_ = dict.lookupOrDefault<scalar>("implicitFactor", 1);
+    implicitFactorGiven_ = dict.readIfPresent("implicitFactor", implicitFactor_);
+    if (!implicitFactorGiven_)
+    {
+        implicitFactor_ = 1;
+    }
     viscousHeating_ = dict.lookupOrDefault<Switch>("viscousHeating", true);
 
     if (dict.found("nu"))
@@ -292,8 +298,15 @@ bool Foam::functionObjects::thermosetEnergy::read(const dictionary& dict)
         {
             Info<< " (nu from " << nuMatrixName_;
         }
-        Info<< ", " << tauFiberName_ << " if registered, implicitFactor "
-            << implicitFactor_ << ")";
+        Info<< ", " << tauFiberName_ << " if registered, implicitFactor ";
+        if (implicitFactorGiven_ || nuMatrixName_.empty())
+        {
+            Info<< implicitFactor_ << ")";
+        }
+        else
+        {
+            Info<< matrixImplicitFactor::objectName(nuMatrixName_) << ")";
+        }
     }
     Info<< endl;
 
@@ -460,8 +473,20 @@ bool Foam::functionObjects::thermosetEnergy::execute()
             findObject<volSymmTensorField>(tauFiberName_);
 
         // tau:D of the matrix, 2 rho nuM D:D; with the fiber stress the
-        // implicit part is k nuM and tauFiber the remainder of eq. 9
-        const scalar k = tauPtr ? implicitFactor_ : scalar(1);
+        // implicit part is k nuM and tauFiber the remainder of eq. 9, k the
+        // viscosity model's factor of nuMatrix (or the entry)
+        const scalar k =
+            !tauPtr ? scalar(1)
+          : nuPtr
+          ? matrixImplicitFactor::lookup
+            (
+                mesh_,
+                nuMatrixName_,
+                implicitFactorGiven_,
+                implicitFactor_,
+                type() + ' ' + name()
+            )
+          : implicitFactor_;
         forAll(Q, celli)
         {
             const symmTensor D = symm(gradU[celli]);

@@ -59,11 +59,11 @@ Description
     where tauFiber is the registered explicit stress of the
     anisotropicViscosity fvOption (kinematic, already phase-weighted by the
     option's own 'phase'), rhoMix = alpha rhoMelt + (1 - alpha) rhoAir, and
-    k = implicitFactor. tauFiber is the total suspension stress (eq. 9) minus
-    the solver's implicit part 2 k nuM D, so the second form is the full
-    tau:D of eq. 9; give here the same implicitFactor as the option and the
-    castroMacosko model (with a constant-nu option: nuImplicit/nu). Viscous
-    heating of the air is neglected.
+    k the factor castroMacosko publishes for nuMatrix (its implicitFactor,
+    Foam::matrixImplicitFactor), else implicitFactor here (with a constant
+    nu: the option's nuImplicit/nu). tauFiber is the total suspension stress
+    (eq. 9) minus the solver's implicit part 2 k nuM D, so the second form is
+    the full tau:D of eq. 9. Viscous heating of the air is neglected.
 
     T and c are read from the start time (MUST_READ: the case provides 0/T
     and 0/cure with their boundary conditions) and registered, so the
@@ -97,7 +97,7 @@ Usage
             U               U;
             nuMatrix        nuMatrix;       // or a constant:  nu 0.787;
             tauFiber        tauFiber;
-            implicitFactor  1;
+            // implicitFactor 1;         // only without castroMacosko
             viscousHeating  yes;
 
             melt { rho 1270; cp 1500; lambda 0.5; }
@@ -145,7 +145,7 @@ Usage
         nuMatrix       | Kinematic matrix viscosity field       | nuMatrix or nu |
         nu             | Constant kinematic matrix viscosity [m2/s] | nuMatrix or nu |
         tauFiber       | Registered fiber stress field, if any  | no  | tauFiber
-        implicitFactor | The solver's implicit viscosity / nuM (with tauFiber) | no | 1
+        implicitFactor | The solver's implicit viscosity / nuM (with tauFiber) | no | the viscosity model's, else 1
         viscousHeating | Include tau:D                          | no  | yes
         melt           | rho [kg/m3], cp [J/(kg K)], lambda [W/(m K)] | yes |
         air            | as melt, for the other phase           | with phase |
@@ -209,8 +209,11 @@ class thermosetEnergy
         //- Name of the registered fiber stress field
         word tauFiberName_;
 
-        //- The solver's implicit viscosity over nuM (with tauFiber)
+        //- The solver's implicit viscosity over nuM (with tauFiber): the
+        //  implicitFactor entry, if given (implicitFactorGiven_); with
+        //  nuMatrix the viscosity model's factor (matrixImplicitFactor)
         scalar implicitFactor_;
+        bool implicitFactorGiven_;
 
         //- Include the viscous heating
         bool viscousHeating_;

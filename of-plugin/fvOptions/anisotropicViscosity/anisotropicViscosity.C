@@ -7,6 +7,7 @@ License
 \*---------------------------------------------------------------------------*/
 
 #include "anisotropicViscosity.H"
+#include "matrixImplicitFactor.H"
 #include "fvMatrices.H"
 #include "fvcDiv.H"
 #include "fvcGrad.H"
@@ -78,8 +79,14 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
     }
     if (hasField)
     {
-        // Cellwise matrix viscosity; implicit part implicitFactor times it
-        implicitFactor_ = coeffs_.lookupOrDefault<scalar>("implicitFactor", 1);
+        // Cellwise matrix viscosity; implicit part implicitFactor times it,
+        // the factor of the viscosity model (matrixImplicitFactor) or this
+        implicitFactorGiven_ =
+            coeffs_.readIfPresent("implicitFactor", implicitFactor_);
+        if (!implicitFactorGiven_)
+        {
+            implicitFactor_ = 1;
+        }
         if (!(implicitFactor_ >= 0 && implicitFactor_ < GREAT))
         {
             FatalIOErrorInFunction(coeffs_)
@@ -102,8 +109,16 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
             << AName_ << ", phi " << volumeFraction_ << ", r "
             << aspectRatio_ << ", " << fiberStress::viscosityFormNames[form_]
             << " form, matrix viscosity from the field "
-            << nuFieldName_ << ", implicit viscosity " << implicitFactor_
-            << "*" << nuFieldName_ << " (kinematic)" << endl;
+            << nuFieldName_ << ", implicit viscosity ";
+        if (implicitFactorGiven_)
+        {
+            Info<< implicitFactor_;
+        }
+        else
+        {
+            Info<< matrixImplicitFactor::objectName(nuFieldName_);
+        }
+        Info<< "*" << nuFieldName_ << " (kinematic)" << endl;
         return;
     }
     if (coeffs_.found("implicitFactor"))
@@ -287,6 +302,25 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
                 << exit(FatalError);
         }
         const volScalarField& nuM = *nuPtr;
+        const scalar k = matrixImplicitFactor::lookup
+        (
+            mesh_,
+            nuFieldName_,
+            implicitFactorGiven_,
+            implicitFactor_,
+            "anisotropicViscosity " + name_
+        );
+        if (!factorLogged_)
+        {
+            factorLogged_ = true;
+            if (matrixImplicitFactor::published(mesh_, nuFieldName_))
+            {
+                Info<< "anisotropicViscosity " << name_ << ": implicit"
+                    << " viscosity " << k << "*" << nuFieldName_ << " ("
+                    << matrixImplicitFactor::objectName(nuFieldName_)
+                    << " of the viscosity model)" << endl;
+            }
+        }
 
         scalar e11, e12, e23;
 
@@ -299,7 +333,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
             taui[celli] = fiberStress::extraStress
             (
                 Ai[celli], gradUi[celli],
-                e11, e12, e23, implicitFactor_*nuM[celli]
+                e11, e12, e23, k*nuM[celli]
             );
         }
 
@@ -315,7 +349,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
                 taup[facei] = fiberStress::extraStress
                 (
                     Ap[facei], gradUp[facei],
-                    e11, e12, e23, implicitFactor_*nuMp[facei]
+                    e11, e12, e23, k*nuMp[facei]
                 );
             }
         }
@@ -409,11 +443,13 @@ Foam::fv::anisotropicViscosity::anisotropicViscosity
     nuImplicitSet_(false),
     nuFieldName_(),
     implicitFactor_(1),
+    implicitFactorGiven_(false),
     eta11_(0),
     eta12_(0),
     eta23_(0),
     calledPlain_(false),
-    calledRho_(false)
+    calledRho_(false),
+    factorLogged_(false)
 {
     readCoeffs();
 }

@@ -50,9 +50,10 @@ Description
     Non-isothermal, curing matrix: with 'nuField' the matrix viscosity is a
     registered kinematic viscosity field, cell by cell (normally nuMatrix of
     the castroMacosko viscosityModel), eqs. 10-11 are evaluated per cell with
-    it, and the implicit viscosity subtracted is implicitFactor times the
-    field (the castroMacosko model hands the solver implicitFactor*nuMatrix,
-    so give both the same factor). Without 'nuField' the constant nu (or mu)
+    it, and the implicit viscosity subtracted is k times the field, k the
+    factor the viscosity model publishes (castroMacosko's implicitFactor, see
+    Foam::matrixImplicitFactor), else this implicitFactor (default 1); both
+    given, they must agree. Without 'nuField' the constant nu (or mu)
     and nuImplicit are used as before, with the same arithmetic.
 
     The explicit stress tauFiber (kinematic, phase-weighted, as added to the
@@ -110,7 +111,7 @@ Usage
             // nuImplicit 0.8333;      // default: transportProperties nu
             // or, cellwise (castroMacosko), instead of nu/mu and nuImplicit:
             // nuField        nuMatrix;
-            // implicitFactor 12;
+            // implicitFactor 12;      // only without castroMacosko
             // phase alpha.melt;
             // tauName tauFiber;
         }
@@ -131,7 +132,7 @@ Usage
         rho            | Constant density for mu [kg/m3]        | with mu |
         nuField        | Registered kinematic matrix viscosity field | one of nu, mu+rho, nuField |
         nuImplicit     | Kinematic viscosity the solver applies implicitly | no (not with nuField) | transportProperties nu
-        implicitFactor | With nuField: implicit viscosity = implicitFactor*nuField | no (only with nuField) | 1
+        implicitFactor | With nuField: implicit viscosity = implicitFactor*nuField | no (only with nuField) | the viscosity model's, else 1
         phase          | Phase fraction field weighting tauFiber | no | none
         tauName        | Name of the explicit (registered) stress field | no | tauFiber
     \endtable
@@ -207,14 +208,20 @@ class anisotropicViscosity
         //- Name of the matrix viscosity field, or empty for the constant
         word nuFieldName_;
 
-        //- With nuFieldName_: implicit viscosity = implicitFactor_*field
+        //- With nuFieldName_: the implicitFactor entry, if given
+        //  (implicitFactorGiven_); the factor used is the viscosity model's
+        //  (matrixImplicitFactor)
         scalar implicitFactor_;
+        bool implicitFactorGiven_;
 
         //- Kinematic eta11, eta12, eta23 (eq. 11) of the constant nuM_
         scalar eta11_, eta12_, eta23_;
 
         //- Whether each addSup variant has been called (first call logged)
         bool calledPlain_, calledRho_;
+
+        //- Whether the published implicit factor has been logged
+        bool factorLogged_;
 
 
     // Private Member Functions

@@ -7,6 +7,7 @@ License
 \*---------------------------------------------------------------------------*/
 
 #include "castroMacosko.H"
+#include "matrixImplicitFactor.H"
 #include "addToRunTimeSelectionTable.H"
 #include "surfaceFields.H"
 #include "fvMesh.H"
@@ -100,6 +101,8 @@ void Foam::viscosityModels::castroMacosko::readCoeffs
         "implicitFactor", implicitFactor_, implicitFactor_ > 0, "must be > 0"
     );
     require("TDefault", TDefault_, TDefault_ > 0, "must be > 0 (K)");
+
+    publishedFactor_.value() = implicitFactor_;
 
     Info<< "castroMacosko " << name_ << ": B " << B_ << ", Tb " << Tb_
         << ", n " << n_ << ", tauStar " << tauStar_ << ", alphaGel "
@@ -213,6 +216,18 @@ Foam::viscosityModels::castroMacosko::castroMacosko
         ),
         U_.mesh(),
         dimensionedScalar(dimViscosity, Zero)
+    ),
+    publishedFactor_
+    (
+        IOobject
+        (
+            matrixImplicitFactor::objectName(nuMatrix_.name()),
+            U_.time().constant(),
+            U_.db(),
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        dimensionedScalar("implicitFactor", dimless, 1)
     )
 {
     readCoeffs(viscosityProperties);

@@ -50,11 +50,14 @@ Description
         nu = implicitFactor*nuMatrix
     \endverbatim
     Without fibers implicitFactor is 1. With the anisotropicViscosity fvOption
-    (nuField nuMatrix; implicitFactor k) the fiber stress is explicit and, for
-    stability, the implicit viscosity must cover the largest directional
-    viscosity of the suspension (eq. 10): foamfit sets implicitFactor to that
-    ratio (times a margin) and the option subtracts the same k*nuMatrix again,
-    so the momentum equation sees eq. 9 with eta = Castro-Macosko.
+    (nuField nuMatrix) the fiber stress is explicit and, for stability, the
+    implicit viscosity must cover the largest directional viscosity of the
+    suspension (eq. 10): foamfit sets implicitFactor to that ratio (times a
+    margin). This is the one place of the factor: it is registered as
+    implicitFactor(nuMatrix) (Foam::matrixImplicitFactor), from where the
+    option subtracts the same k*nuMatrix again (so the momentum equation
+    sees eq. 9 with eta = Castro-Macosko) and thermosetEnergy adds it back to
+    the viscous heating.
 
     The expressions are evaluated in the order of foamfit's
     src/thermoset.rs (CastroMacosko::eta), which tests/plugin_thermal.rs
@@ -96,7 +99,7 @@ Usage
         C2             | Exponent constant                        | yes |
         etaMax         | Viscosity cap [Pa s], > 0                | yes |
         rho            | Density [kg/m3] (eta -> nu)              | no  | the dict's rho (interFoam phase)
-        implicitFactor | nu = implicitFactor*nuMatrix, >= 1       | no  | 1
+        implicitFactor | nu = implicitFactor*nuMatrix, > 0        | no  | 1
         T              | Name of the temperature field            | no  | T
         cure           | Name of the degree of cure field         | no  | cure
         TDefault       | T while no T field is registered [K]     | yes |
@@ -119,6 +122,7 @@ SourceFiles
 #include "viscosityModel.H"
 #include "dimensionedScalar.H"
 #include "volFields.H"
+#include "uniformDimensionedFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -167,6 +171,11 @@ class castroMacosko
 
         //- Implicit (solver) viscosity implicitFactor*nuMatrix
         volScalarField nu_;
+
+        //- implicitFactor, registered as implicitFactor(nuMatrix) for the
+        //  anisotropicViscosity fvOption and thermosetEnergy
+        //  (matrixImplicitFactor)
+        uniformDimensionedScalarField publishedFactor_;
 
 
     // Private Member Functions

@@ -45,7 +45,7 @@ pub(super) fn transport_properties(s: &Setup, out: &Path) -> Result<(), PlateErr
                 ),
                 (false, false) => "Newtonian matrix: nu = eta/rho.".to_string(),
                 (true, true) => format!(
-                    "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure); the solver's\nviscosity is {implicit_factor:.4} x nuMatrix ({STABILITY_MARGIN} x the largest effective\nviscosity of eqs. 9-11 over the matrix's), the fvOption adds the rest explicitly."
+                    "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure); the solver's\nviscosity is {implicit_factor:.4} x nuMatrix ({STABILITY_MARGIN} x the largest effective\nviscosity of eqs. 9-11 over the matrix's), the fvOption adds the rest explicitly.\nThe factor is given once, as castroMacosko's implicitFactor: the fvOption and\nthermosetEnergy read it from there (implicitFactor(nuMatrix))."
                 ),
                 (false, true) => "Castro-Macosko matrix viscosity nuMatrix(T, shear rate, cure).".to_string(),
             }
@@ -103,8 +103,7 @@ pub(super) fn gravity(out: &Path) -> Result<(), PlateError> {
 /// `constant/fvOptions`: the anisotropic viscosity (empty when Newtonian).
 pub(super) fn fv_options(s: &Setup, out: &Path) -> Result<(), PlateError> {
     let case = s.case;
-    let (phi, r_geom, nu_m, nu_impl, implicit_factor) =
-        (s.phi, s.r_geom, s.nu_m, s.nu_impl, s.implicit_factor);
+    let (phi, r_geom, nu_m, nu_impl) = (s.phi, s.r_geom, s.nu_m, s.nu_impl);
     let mut fvopt = Dict::new();
     if case.anisotropic {
         let option = AnisotropicViscosity {
@@ -118,9 +117,10 @@ pub(super) fn fv_options(s: &Setup, out: &Path) -> Result<(), PlateError> {
                     nu: nu_m,
                     nu_implicit: Some(nu_impl),
                 },
+                // The factor: castroMacosko's (it publishes it, the option reads it)
                 Some(_) => MatrixViscosity::Field {
                     nu_field: "nuMatrix",
-                    implicit_factor,
+                    implicit_factor: None,
                 },
             },
             viscosity_form: case.params.fiber.viscosity_form,

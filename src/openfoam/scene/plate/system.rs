@@ -138,13 +138,15 @@ fn fiber_orientation(lib: &str, spec: &ModelSpec, field: &str) -> Dict {
 }
 
 /// `thermosetEnergy` of a thermal case (none when isothermal): melt and air properties,
-/// cure, viscous heating, the solver's implicit factor.
+/// cure, viscous heating (the solver's implicit factor is castroMacosko's, which the
+/// plugin reads from there).
 fn thermoset_energy(s: &Setup) -> Option<Dict> {
     let th = s.case.thermal.as_ref()?;
     let energy = ThermosetEnergy {
         libs: vec![s.lib.clone()],
         phase: Some("alpha.melt".into()),
-        implicit_factor: s.implicit_factor,
+        // castroMacosko's, read by the plugin from there
+        implicit_factor: None,
         viscous_heating: true,
         melt: PhaseThermal {
             rho: s.rho,
@@ -158,10 +160,7 @@ fn thermoset_energy(s: &Setup) -> Option<Dict> {
         }),
         cure: th.cure,
     };
-    Some(energy.to_dict().before(
-        "implicitFactor",
-        Dict::new().comment("= the castroMacosko and anisotropicViscosity implicitFactor"),
-    ))
+    Some(energy.to_dict())
 }
 
 /// `samples`: the sampled fields at the sample sets' points, at every write.
