@@ -148,7 +148,7 @@ Usage
         implicitFactor | The solver's implicit viscosity / nuM (with tauFiber) | no | the viscosity model's, else 1
         viscousHeating | Include tau:D                          | no  | yes
         melt           | rho [kg/m3], cp [J/(kg K)], lambda [W/(m K)] | yes |
-        air            | as melt, for the other phase           | with phase |
+        air            | rho, cp, lambda of the other phase     | with phase |
         kamalSourour   | A1, E1, A2, E2, m, n, heatOfReaction   | yes |
     \endtable
 
