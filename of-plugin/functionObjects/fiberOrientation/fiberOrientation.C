@@ -292,29 +292,9 @@ bool Foam::functionObjects::fiberOrientation::execute()
     const scalar deltaT = time_.deltaTValue();
     const label nCycles = orientationCycles(phi, deltaT);
     const scalar dt = deltaT/nCycles;
+    const scalar relaxCoeff = relaxationFactor();
 
-    const word divScheme("div(" + phiName_ + ',' + schemesField_ + ')');
-
-    // Under-relaxation only for an explicit factor below 1: fvMatrix::relax(1)
-    // is not the identity (it adds a lag at inflow boundaries), and a
-    // catch-all ".*" 1 in fvSolution must not break the explicit Euler
-    // semantics
-    scalar relaxCoeff = 0;
-    if (mesh_.relaxEquation(schemesField_))
-    {
-        relaxCoeff = mesh_.equationRelaxationFactor(schemesField_);
-        if (relaxCoeff >= 1)
-        {
-            relaxCoeff = 0;
-        }
-    }
-
-    label maxSubsteps = 0;
-    label nSubstepped = 0;
-    label nProjected = 0;
-    scalar minEig = GREAT;
-    scalar maxTrErr = 0;
-
+    stepLog stats;
     for (label cycle = 0; cycle < nCycles; ++cycle)
     {
         // Model rate at the cycle's old A and the current velocity gradient,
@@ -334,83 +314,130 @@ bool Foam::functionObjects::fiberOrientation::execute()
             mesh_,
             dimensionedSymmTensor(dimless/dimTime, Zero)
         );
-        sourceRate(A, gradU, dt, R, maxSubsteps, nSubstepped);
+        sourceRate(A, gradU, dt, R, stats.maxSubsteps, stats.nSubstepped);
 
-        if (phi.dimensions() == dimVolume/dimTime)
-        {
-            // One cycle: the ddt scheme of fvSchemes (Euler: the update
-            // documented above). Several: explicit Euler cycles of dt/n from
-            // the cycle's start, as EulerDdtScheme::fvmDdt with dt/n
-            fvSymmTensorMatrix AEqn
-            (
-                (nCycles == 1 ? fvm::ddt(A) : cycleDdt(A, dt))
-              + fvm::div(phi, A, divScheme)
-              - fvm::Sp(fvc::div(phi), A)
-             ==
-                R
-            );
-            if (relaxCoeff > 0)
-            {
-                AEqn.relax(relaxCoeff);
-            }
-            AEqn.solve(mesh_.solverDict(schemesField_));
-        }
-        else if (phi.dimensions() == dimMass/dimTime)
-        {
-            // (orientationCycles refuses maxCourant for a mass flux)
-            const volScalarField& rho =
-                lookupObject<volScalarField>(rhoName_);
-
-            fvSymmTensorMatrix AEqn
-            (
-                fvm::ddt(rho, A)
-              + fvm::div(phi, A, divScheme)
-              - fvm::Sp(fvc::ddt(rho) + fvc::div(phi), A)
-             ==
-                rho()*R
-            );
-            if (relaxCoeff > 0)
-            {
-                AEqn.relax(relaxCoeff);
-            }
-            AEqn.solve(mesh_.solverDict(schemesField_));
-        }
-        else
-        {
-            FatalErrorInFunction
-                << "Incompatible dimensions for phi: " << phi.dimensions()
-                << nl << "Dimensions should be " << dimMass/dimTime << " or "
-                << dimVolume/dimTime << exit(FatalError);
-        }
+        solveTransport(A, phi, R, dt, nCycles > 1, relaxCoeff);
 
         // Statistics of the new A, before any projection (one
         // eigen-decomposition per cell for both); over all cycles
         scalar cycleMinEig, cycleMaxTrErr;
         if (projection_)
         {
-            nProjected += project(A, cycleMinEig, cycleMaxTrErr);
+            stats.nProjected += project(A, cycleMinEig, cycleMaxTrErr);
         }
         else
         {
             statistics(A, cycleMinEig, cycleMaxTrErr);
         }
-        minEig = min(minEig, cycleMinEig);
-        maxTrErr = max(maxTrErr, cycleMaxTrErr);
+        stats.minEig = min(stats.minEig, cycleMinEig);
+        stats.maxTrErr = max(stats.maxTrErr, cycleMaxTrErr);
     }
 
+    writeLog(A, nCycles, stats);
+
+    return true;
+}
+
+
+Foam::scalar Foam::functionObjects::fiberOrientation::relaxationFactor() const
+{
+    // Under-relaxation only for an explicit factor below 1: fvMatrix::relax(1)
+    // is not the identity (it adds a lag at inflow boundaries), and a
+    // catch-all ".*" 1 in fvSolution must not break the explicit Euler
+    // semantics
+    scalar relaxCoeff = 0;
+    if (mesh_.relaxEquation(schemesField_))
+    {
+        relaxCoeff = mesh_.equationRelaxationFactor(schemesField_);
+        if (relaxCoeff >= 1)
+        {
+            relaxCoeff = 0;
+        }
+    }
+    return relaxCoeff;
+}
+
+
+void Foam::functionObjects::fiberOrientation::solveTransport
+(
+    volSymmTensorField& A,
+    const surfaceScalarField& phi,
+    const volSymmTensorField::Internal& R,
+    const scalar dt,
+    const bool subCycled,
+    const scalar relaxCoeff
+) const
+{
+    const word divScheme("div(" + phiName_ + ',' + schemesField_ + ')');
+
+    if (phi.dimensions() == dimVolume/dimTime)
+    {
+        // One cycle: the ddt scheme of fvSchemes (Euler: the update
+        // documented above). Several: explicit Euler cycles of dt/n from
+        // the cycle's start, as EulerDdtScheme::fvmDdt with dt/n
+        fvSymmTensorMatrix AEqn
+        (
+            (subCycled ? cycleDdt(A, dt) : fvm::ddt(A))
+          + fvm::div(phi, A, divScheme)
+          - fvm::Sp(fvc::div(phi), A)
+         ==
+            R
+        );
+        if (relaxCoeff > 0)
+        {
+            AEqn.relax(relaxCoeff);
+        }
+        AEqn.solve(mesh_.solverDict(schemesField_));
+    }
+    else if (phi.dimensions() == dimMass/dimTime)
+    {
+        // (orientationCycles refuses maxCourant for a mass flux)
+        const volScalarField& rho = lookupObject<volScalarField>(rhoName_);
+
+        fvSymmTensorMatrix AEqn
+        (
+            fvm::ddt(rho, A)
+          + fvm::div(phi, A, divScheme)
+          - fvm::Sp(fvc::ddt(rho) + fvc::div(phi), A)
+         ==
+            rho()*R
+        );
+        if (relaxCoeff > 0)
+        {
+            AEqn.relax(relaxCoeff);
+        }
+        AEqn.solve(mesh_.solverDict(schemesField_));
+    }
+    else
+    {
+        FatalErrorInFunction
+            << "Incompatible dimensions for phi: " << phi.dimensions()
+            << nl << "Dimensions should be " << dimMass/dimTime << " or "
+            << dimVolume/dimTime << exit(FatalError);
+    }
+}
+
+
+void Foam::functionObjects::fiberOrientation::writeLog
+(
+    const volSymmTensorField& A,
+    const label nCycles,
+    const stepLog& stats
+) const
+{
     Log << type() << ' ' << name() << " execute: " << A.name()
-        << ": min eigenvalue = " << minEig
-        << ", max |tr(" << A.name() << ") - 1| = " << maxTrErr;
+        << ": min eigenvalue = " << stats.minEig
+        << ", max |tr(" << A.name() << ") - 1| = " << stats.maxTrErr;
 
     if (projection_)
     {
-        Log << ", projected cells = " << nProjected;
+        Log << ", projected cells = " << stats.nProjected;
     }
 
     if (maxStrainPerSubstep_ > 0)
     {
-        Log << ", max substeps = " << maxSubsteps
-            << ", substepped cells = " << nSubstepped;
+        Log << ", max substeps = " << stats.maxSubsteps
+            << ", substepped cells = " << stats.nSubstepped;
     }
 
     if (maxCourant_ > 0)
@@ -419,8 +446,6 @@ bool Foam::functionObjects::fiberOrientation::execute()
     }
 
     Log << endl;
-
-    return true;
 }
 
 

@@ -218,6 +218,19 @@ class fiberOrientation
 :
     public fvMeshFunctionObject
 {
+    // Private data types
+
+        //- What execute() logs of a time step (over all its cycles)
+        struct stepLog
+        {
+            label maxSubsteps = 0;
+            label nSubstepped = 0;
+            label nProjected = 0;
+            scalar minEig = GREAT;
+            scalar maxTrErr = 0;
+        };
+
+
     // Private data
 
         //- Name of the orientation field
@@ -303,6 +316,29 @@ class fiberOrientation
             volSymmTensorField::Internal& R,
             label& maxSubsteps,
             label& nSubstepped
+        ) const;
+
+        //- The equation relaxation factor of A, 0 for none (see Description)
+        scalar relaxationFactor() const;
+
+        //- Solve the transport equation of A over one cycle of dt with the
+        //  explicit source R (subCycled: the cycle's explicit Euler ddt)
+        void solveTransport
+        (
+            volSymmTensorField& A,
+            const surfaceScalarField& phi,
+            const volSymmTensorField::Internal& R,
+            const scalar dt,
+            const bool subCycled,
+            const scalar relaxCoeff
+        ) const;
+
+        //- The execute log line of a time step
+        void writeLog
+        (
+            const volSymmTensorField& A,
+            const label nCycles,
+            const stepLog& stats
         ) const;
 
         //- Smallest eigenvalue and max |tr A - 1| over all cells

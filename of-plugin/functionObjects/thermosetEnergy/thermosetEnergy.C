@@ -155,6 +155,237 @@ void Foam::functionObjects::thermosetEnergy::checkFinite
 }
 
 
+const Foam::surfaceScalarField&
+Foam::functionObjects::thermosetEnergy::volumetricFlux() const
+{
+    const surfaceScalarField& phi = lookupObject<surfaceScalarField>(phiName_);
+    if (phi.dimensions() != dimVolume/dimTime)
+    {
+        FatalErrorInFunction
+            << type() << ' ' << name() << ": " << phiName_
+            << " must be a volumetric flux (" << dimVolume/dimTime
+            << "), got " << phi.dimensions() << exit(FatalError);
+    }
+    return phi;
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::functionObjects::thermosetEnergy::meltFraction() const
+{
+    tmp<volScalarField> talpha
+    (
+        new volScalarField
+        (
+            IOobject
+            (
+                type() + ":alpha",
+                time_.timeName(),
+                mesh_,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            mesh_,
+            dimensionedScalar("one", dimless, 1)
+        )
+    );
+    if (phaseName_ == "none")
+    {
+        return talpha;
+    }
+
+    volScalarField& alpha = talpha.ref();
+    const volScalarField& alphaIn = lookupObject<volScalarField>(phaseName_);
+    scalarField& a = alpha.primitiveFieldRef();
+    forAll(a, celli)
+    {
+        a[celli] = min(max(alphaIn[celli], scalar(0)), scalar(1));
+    }
+    volScalarField::Boundary& abf = alpha.boundaryFieldRef();
+    forAll(abf, patchi)
+    {
+        const fvPatchScalarField& ap = alphaIn.boundaryField()[patchi];
+        forAll(abf[patchi], facei)
+        {
+            abf[patchi][facei] = min(max(ap[facei], scalar(0)), scalar(1));
+        }
+    }
+    return talpha;
+}
+
+
+Foam::tmp<Foam::volScalarField::Internal>
+Foam::functionObjects::thermosetEnergy::sourceField
+(
+    const word& what,
+    const dimensionSet& dims
+) const
+{
+    return tmp<volScalarField::Internal>
+    (
+        new volScalarField::Internal
+        (
+            IOobject
+            (
+                type() + ":" + what,
+                time_.timeName(),
+                mesh_,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            mesh_,
+            dimensionedScalar(dims, Zero)
+        )
+    );
+}
+
+
+void Foam::functionObjects::thermosetEnergy::checkState
+(
+    const volScalarField& T,
+    const volScalarField& c
+) const
+{
+    // exp(-E/(R T)) needs T > 0; with OpenFOAM's floating-point trapping a bad
+    // T (a Celsius value, a diverged solve) would otherwise end the run in
+    // exp() without naming the cell
+    const scalarField& Ti = T.primitiveField();
+    const scalarField& ci = c.primitiveField();
+    forAll(Ti, celli)
+    {
+        if (!(Ti[celli] > 0 && Ti[celli] < GREAT) || !std::isfinite(ci[celli]))
+        {
+            FatalErrorInFunction
+                << type() << ' ' << name() << ": " << T.name() << " = "
+                << Ti[celli] << " (must be finite and > 0 K), " << c.name()
+                << " = " << ci[celli] << " in cell " << celli << " at "
+                << mesh_.C()[celli] << " (time " << time_.timeName() << ")"
+                << exit(FatalError);
+        }
+    }
+}
+
+
+void Foam::functionObjects::thermosetEnergy::addViscousHeating
+(
+    const scalarField& alphai,
+    scalarField& Q
+) const
+{
+    const volVectorField& U = lookupObject<volVectorField>(UName_);
+    tmp<volTensorField> tgradU = fvc::grad(U);
+    const tensorField& gradU = tgradU().primitiveField();
+
+    const volScalarField* nuPtr = nullptr;
+    if (!nuMatrixName_.empty())
+    {
+        nuPtr = findObject<volScalarField>(nuMatrixName_);
+        if (!nuPtr)
+        {
+            FatalErrorInFunction
+                << type() << ' ' << name() << ": the matrix viscosity"
+                << " field " << nuMatrixName_ << " is not registered"
+                << " (castroMacosko viscosityModel?); give a constant"
+                << " 'nu' instead" << exit(FatalError);
+        }
+    }
+    const volSymmTensorField* tauPtr =
+        findObject<volSymmTensorField>(tauFiberName_);
+
+    // tau:D of the matrix, 2 rho nuM D:D; with the fiber stress the
+    // implicit part is k nuM and tauFiber the remainder of eq. 9, k the
+    // viscosity model's factor of nuMatrix (or the entry)
+    const scalar k =
+        !tauPtr ? scalar(1)
+      : nuPtr
+      ? matrixImplicitFactor::lookup
+        (
+            mesh_,
+            nuMatrixName_,
+            implicitFactorGiven_,
+            implicitFactor_,
+            type() + ' ' + name()
+        )
+      : implicitFactor_;
+    forAll(Q, celli)
+    {
+        const symmTensor D = symm(gradU[celli]);
+        const scalar nuM = nuPtr ? (*nuPtr)[celli] : nuConst_;
+        Q[celli] +=
+            2*alphai[celli]*rhoMelt_*k*nuM*(D && D);
+        if (tauPtr)
+        {
+            const scalar rhoMix =
+                alphai[celli]*rhoMelt_ + (1 - alphai[celli])*rhoAir_;
+            Q[celli] += rhoMix*((*tauPtr)[celli] && D);
+        }
+    }
+}
+
+
+void Foam::functionObjects::thermosetEnergy::solveCure
+(
+    volScalarField& c,
+    const surfaceScalarField& phi,
+    const volScalarField::Internal& cureSource,
+    const volScalarField& T
+) const
+{
+    // Transport (advective form) and the Kamal-Sourour source
+    fvScalarMatrix cureEqn
+    (
+        fvm::ddt(c)
+      + fvm::div(phi, c, "div(" + phiName_ + ',' + cureName_ + ')')
+      - fvm::Sp(fvc::div(phi), c)
+     ==
+        cureSource
+    );
+    cureEqn.solve(mesh_.solverDict(cureName_));
+
+    // Before the clipping, which would hide a NaN
+    checkFinite(c.primitiveField(), c.name(), T, c);
+    scalarField& cc = c.primitiveFieldRef();
+    forAll(cc, celli)
+    {
+        cc[celli] = min(max(cc[celli], scalar(0)), scalar(1));
+    }
+    c.correctBoundaryConditions();
+}
+
+
+void Foam::functionObjects::thermosetEnergy::solveEnergy
+(
+    volScalarField& T,
+    const surfaceScalarField& phi,
+    const volScalarField& rhoCp,
+    const volScalarField& lambda,
+    const volScalarField::Internal& heat,
+    const volScalarField& c
+) const
+{
+    // Eq. 8 in advective form with the mixture properties
+    const surfaceScalarField rhoCpPhi
+    (
+        "rhoCpPhi",
+        fvc::interpolate(rhoCp)*phi
+    );
+
+    fvScalarMatrix TEqn
+    (
+        rhoCp()*fvm::ddt(T)
+      + fvm::div(rhoCpPhi, T, "div(" + phiName_ + ',' + TName_ + ')')
+      - fvm::Sp(fvc::div(rhoCpPhi), T)
+      - fvm::laplacian(lambda, T, "laplacian(lambda," + TName_ + ')')
+     ==
+        heat
+    );
+    TEqn.solve(mesh_.solverDict(TName_));
+    checkFinite(T.primitiveField(), T.name(), T, c);
+}
+
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::functionObjects::thermosetEnergy::thermosetEnergy
@@ -325,52 +556,12 @@ bool Foam::functionObjects::thermosetEnergy::execute()
     }
     lastTimeIndex_ = time_.timeIndex();
 
-    const surfaceScalarField& phi = lookupObject<surfaceScalarField>(phiName_);
-    if (phi.dimensions() != dimVolume/dimTime)
-    {
-        FatalErrorInFunction
-            << type() << ' ' << name() << ": " << phiName_
-            << " must be a volumetric flux (" << dimVolume/dimTime
-            << "), got " << phi.dimensions() << exit(FatalError);
-    }
+    const surfaceScalarField& phi = volumetricFlux();
 
-    // Melt fraction, clipped to [0, 1] (1 without phase)
-    volScalarField alpha
-    (
-        IOobject
-        (
-            type() + ":alpha",
-            time_.timeName(),
-            mesh_,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE,
-            false
-        ),
-        mesh_,
-        dimensionedScalar("one", dimless, 1)
-    );
-    if (phaseName_ != "none")
-    {
-        const volScalarField& alphaIn =
-            lookupObject<volScalarField>(phaseName_);
-        scalarField& a = alpha.primitiveFieldRef();
-        forAll(a, celli)
-        {
-            a[celli] = min(max(alphaIn[celli], scalar(0)), scalar(1));
-        }
-        volScalarField::Boundary& abf = alpha.boundaryFieldRef();
-        forAll(abf, patchi)
-        {
-            const fvPatchScalarField& ap = alphaIn.boundaryField()[patchi];
-            forAll(abf[patchi], facei)
-            {
-                abf[patchi][facei] =
-                    min(max(ap[facei], scalar(0)), scalar(1));
-            }
-        }
-    }
-
-    // Mixture properties (linear in the phase fraction)
+    // Melt fraction, clipped to [0, 1] (1 without phase), and the mixture
+    // properties (linear in the phase fraction)
+    tmp<volScalarField> talpha = meltFraction();
+    const volScalarField& alpha = talpha();
     const dimensionSet dimRhoCp(dimEnergy/dimVolume/dimTemperature);
     const dimensionSet dimLambda(dimPower/dimLength/dimTemperature);
     const volScalarField rhoCp
@@ -387,25 +578,9 @@ bool Foam::functionObjects::thermosetEnergy::execute()
     );
 
     // Cure rate at the old T and cure (explicit source)
+    checkState(T, c);
     const scalarField& Ti = T.primitiveField();
     const scalarField& ci = c.primitiveField();
-
-    // exp(-E/(R T)) needs T > 0; with OpenFOAM's floating-point trapping a bad
-    // T (a Celsius value, a diverged solve) would otherwise end the run in
-    // exp() without naming the cell
-    forAll(Ti, celli)
-    {
-        if (!(Ti[celli] > 0 && Ti[celli] < GREAT) || !std::isfinite(ci[celli]))
-        {
-            FatalErrorInFunction
-                << type() << ' ' << name() << ": " << T.name() << " = "
-                << Ti[celli] << " (must be finite and > 0 K), " << c.name()
-                << " = " << ci[celli] << " in cell " << celli << " at "
-                << mesh_.C()[celli] << " (time " << time_.timeName() << ")"
-                << exit(FatalError);
-        }
-    }
-
     const scalarField& alphai = alpha.primitiveField();
     scalarField rate(mesh_.nCells());
     forAll(rate, celli)
@@ -413,140 +588,26 @@ bool Foam::functionObjects::thermosetEnergy::execute()
         rate[celli] = cureRate(Ti[celli], ci[celli]);
     }
 
-    volScalarField::Internal cureSource
-    (
-        IOobject
-        (
-            type() + ":cureSource",
-            time_.timeName(),
-            mesh_,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE,
-            false
-        ),
-        mesh_,
-        dimensionedScalar(dimless/dimTime, Zero)
-    );
+    tmp<volScalarField::Internal> tcureSource =
+        sourceField("cureSource", dimless/dimTime);
     // Checked before the solves (without floating-point trapping, e.g.
     // FOAM_SIGFPE=false, a non-finite source would otherwise reach the solver)
     checkFinite(rate, "cure rate", T, c);
-    cureSource.field() = alphai*rate;
+    tcureSource.ref().field() = alphai*rate;
 
     // Heat sources [W/m3]: cure exotherm and viscous heating
-    volScalarField::Internal heat
-    (
-        IOobject
-        (
-            type() + ":heat",
-            time_.timeName(),
-            mesh_,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE,
-            false
-        ),
-        mesh_,
-        dimensionedScalar(dimPower/dimVolume, Zero)
-    );
-    scalarField& Q = heat.field();
+    tmp<volScalarField::Internal> theat =
+        sourceField("heat", dimPower/dimVolume);
+    scalarField& Q = theat.ref().field();
     Q = alphai*rhoMelt_*heatOfReaction_*rate;
-
     if (viscousHeating_)
     {
-        const volVectorField& U = lookupObject<volVectorField>(UName_);
-        tmp<volTensorField> tgradU = fvc::grad(U);
-        const tensorField& gradU = tgradU().primitiveField();
-
-        const volScalarField* nuPtr = nullptr;
-        if (!nuMatrixName_.empty())
-        {
-            nuPtr = findObject<volScalarField>(nuMatrixName_);
-            if (!nuPtr)
-            {
-                FatalErrorInFunction
-                    << type() << ' ' << name() << ": the matrix viscosity"
-                    << " field " << nuMatrixName_ << " is not registered"
-                    << " (castroMacosko viscosityModel?); give a constant"
-                    << " 'nu' instead" << exit(FatalError);
-            }
-        }
-        const volSymmTensorField* tauPtr =
-            findObject<volSymmTensorField>(tauFiberName_);
-
-        // tau:D of the matrix, 2 rho nuM D:D; with the fiber stress the
-        // implicit part is k nuM and tauFiber the remainder of eq. 9, k the
-        // viscosity model's factor of nuMatrix (or the entry)
-        const scalar k =
-            !tauPtr ? scalar(1)
-          : nuPtr
-          ? matrixImplicitFactor::lookup
-            (
-                mesh_,
-                nuMatrixName_,
-                implicitFactorGiven_,
-                implicitFactor_,
-                type() + ' ' + name()
-            )
-          : implicitFactor_;
-        forAll(Q, celli)
-        {
-            const symmTensor D = symm(gradU[celli]);
-            const scalar nuM = nuPtr ? (*nuPtr)[celli] : nuConst_;
-            Q[celli] +=
-                2*alphai[celli]*rhoMelt_*k*nuM*(D && D);
-            if (tauPtr)
-            {
-                const scalar rhoMix =
-                    alphai[celli]*rhoMelt_ + (1 - alphai[celli])*rhoAir_;
-                Q[celli] += rhoMix*((*tauPtr)[celli] && D);
-            }
-        }
+        addViscousHeating(alphai, Q);
     }
-
     checkFinite(Q, "heat source", T, c);
 
-    // Cure: transport (advective form) and the Kamal-Sourour source
-    {
-        fvScalarMatrix cureEqn
-        (
-            fvm::ddt(c)
-          + fvm::div(phi, c, "div(" + phiName_ + ',' + cureName_ + ')')
-          - fvm::Sp(fvc::div(phi), c)
-         ==
-            cureSource
-        );
-        cureEqn.solve(mesh_.solverDict(cureName_));
-    }
-    // Before the clipping, which would hide a NaN
-    checkFinite(c.primitiveField(), c.name(), T, c);
-    {
-        scalarField& cc = c.primitiveFieldRef();
-        forAll(cc, celli)
-        {
-            cc[celli] = min(max(cc[celli], scalar(0)), scalar(1));
-        }
-        c.correctBoundaryConditions();
-    }
-
-    // Energy, eq. 8 in advective form with the mixture properties
-    {
-        const surfaceScalarField rhoCpPhi
-        (
-            "rhoCpPhi",
-            fvc::interpolate(rhoCp)*phi
-        );
-
-        fvScalarMatrix TEqn
-        (
-            rhoCp()*fvm::ddt(T)
-          + fvm::div(rhoCpPhi, T, "div(" + phiName_ + ',' + TName_ + ')')
-          - fvm::Sp(fvc::div(rhoCpPhi), T)
-          - fvm::laplacian(lambda, T, "laplacian(lambda," + TName_ + ')')
-         ==
-            heat
-        );
-        TEqn.solve(mesh_.solverDict(TName_));
-    }
-    checkFinite(T.primitiveField(), T.name(), T, c);
+    solveCure(c, phi, tcureSource(), T);
+    solveEnergy(T, phi, rhoCp, lambda, theat(), c);
 
     Log << type() << ' ' << name() << " execute: " << T.name()
         << ": min = " << gMin(T.primitiveField())

@@ -171,6 +171,7 @@ SourceFiles
 
 #include "fvMeshFunctionObject.H"
 #include "volFields.H"
+#include "surfaceFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -248,6 +249,50 @@ class thermosetEnergy
 
         //- Kamal-Sourour rate (foamfit's KamalSourour::rate)
         scalar cureRate(const scalar T, const scalar cure) const;
+
+        //- The flux field, FatalError unless volumetric
+        const surfaceScalarField& volumetricFlux() const;
+
+        //- The phase fraction clipped to [0, 1] (1 without phase)
+        tmp<volScalarField> meltFraction() const;
+
+        //- A zero source field "<type>:what" with dimensions dims
+        tmp<volScalarField::Internal> sourceField
+        (
+            const word& what,
+            const dimensionSet& dims
+        ) const;
+
+        //- FatalError naming the cell unless T is finite and > 0 and the
+        //  cure finite (before the sources are evaluated)
+        void checkState
+        (
+            const volScalarField& T,
+            const volScalarField& cure
+        ) const;
+
+        //- Add tau:D to the heat source Q (see Description)
+        void addViscousHeating(const scalarField& alpha, scalarField& Q) const;
+
+        //- Solve the cure equation with its source, check and clip the cure
+        void solveCure
+        (
+            volScalarField& cure,
+            const surfaceScalarField& phi,
+            const volScalarField::Internal& cureSource,
+            const volScalarField& T
+        ) const;
+
+        //- Solve the energy equation with the heat source, check T
+        void solveEnergy
+        (
+            volScalarField& T,
+            const surfaceScalarField& phi,
+            const volScalarField& rhoCp,
+            const volScalarField& lambda,
+            const volScalarField::Internal& heat,
+            const volScalarField& cure
+        ) const;
 
         //- FatalError naming the cell (and its T and cure) if a value of
         //  the cell field f, called what, is not finite

@@ -226,6 +226,57 @@ Foam::fv::anisotropicViscosity::orientationField() const
 }
 
 
+Foam::scalar Foam::fv::anisotropicViscosity::fieldImplicitFactor()
+{
+    const scalar k = matrixImplicitFactor::lookup
+    (
+        mesh_,
+        nuFieldName_,
+        implicitFactorGiven_,
+        implicitFactor_,
+        "anisotropicViscosity " + name_
+    );
+    if (!factorLogged_)
+    {
+        factorLogged_ = true;
+        if (matrixImplicitFactor::published(mesh_, nuFieldName_))
+        {
+            Info<< "anisotropicViscosity " << name_ << ": implicit"
+                << " viscosity " << k << "*" << nuFieldName_ << " ("
+                << matrixImplicitFactor::objectName(nuFieldName_)
+                << " of the viscosity model)" << endl;
+        }
+    }
+    return k;
+}
+
+
+void Foam::fv::anisotropicViscosity::weightByPhase
+(
+    volSymmTensorField& tau
+) const
+{
+    const volScalarField& alpha =
+        mesh_.lookupObject<volScalarField>(phaseName_);
+
+    symmTensorField& taui = tau.primitiveFieldRef();
+    forAll(taui, celli)
+    {
+        taui[celli] *= min(max(alpha[celli], scalar(0)), scalar(1));
+    }
+    volSymmTensorField::Boundary& taubf = tau.boundaryFieldRef();
+    forAll(taubf, patchi)
+    {
+        const fvPatchScalarField& alphap = alpha.boundaryField()[patchi];
+        fvPatchSymmTensorField& taup = taubf[patchi];
+        forAll(taup, facei)
+        {
+            taup[facei] *= min(max(alphap[facei], scalar(0)), scalar(1));
+        }
+    }
+}
+
+
 Foam::tmp<Foam::volSymmTensorField>
 Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
 {
@@ -302,25 +353,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
                 << exit(FatalError);
         }
         const volScalarField& nuM = *nuPtr;
-        const scalar k = matrixImplicitFactor::lookup
-        (
-            mesh_,
-            nuFieldName_,
-            implicitFactorGiven_,
-            implicitFactor_,
-            "anisotropicViscosity " + name_
-        );
-        if (!factorLogged_)
-        {
-            factorLogged_ = true;
-            if (matrixImplicitFactor::published(mesh_, nuFieldName_))
-            {
-                Info<< "anisotropicViscosity " << name_ << ": implicit"
-                    << " viscosity " << k << "*" << nuFieldName_ << " ("
-                    << matrixImplicitFactor::objectName(nuFieldName_)
-                    << " of the viscosity model)" << endl;
-            }
-        }
+        const scalar k = fieldImplicitFactor();
 
         scalar e11, e12, e23;
 
@@ -357,23 +390,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
 
     if (phaseName_ != "none")
     {
-        const volScalarField& alpha =
-            mesh_.lookupObject<volScalarField>(phaseName_);
-
-        symmTensorField& taui = tau.primitiveFieldRef();
-        forAll(taui, celli)
-        {
-            taui[celli] *= min(max(alpha[celli], scalar(0)), scalar(1));
-        }
-        forAll(taubf, patchi)
-        {
-            const fvPatchScalarField& alphap = alpha.boundaryField()[patchi];
-            fvPatchSymmTensorField& taup = taubf[patchi];
-            forAll(taup, facei)
-            {
-                taup[facei] *= min(max(alphap[facei], scalar(0)), scalar(1));
-            }
-        }
+        weightByPhase(tau);
     }
 
     // Coupled patches take the neighbour values

@@ -251,6 +251,13 @@ class anisotropicViscosity
         //- The registered orientation field (read and registered if absent)
         const volSymmTensorField& orientationField() const;
 
+        //- With nuField: the implicit factor (matrixImplicitFactor; the
+        //  first published one logged)
+        scalar fieldImplicitFactor();
+
+        //- Multiply tau by the phase fraction clipped to [0, 1]
+        void weightByPhase(volSymmTensorField& tau) const;
+
         //- Register (first call) or update the copy of tauFiber
         void storeStress(const volSymmTensorField& tau) const;
 
