@@ -19,7 +19,7 @@ namespace
 //     1, II, II^2, III, III^2, II III, II^2 III, II III^2, II^3, III^3,
 //     II^3 III, II^2 III^2, II III^3, II^4, III^4, II^4 III, II^3 III^2,
 //     II^2 III^3, II III^4, II^5, III^5
-// (the table of foamfit's src/closure.rs).
+// (the table of foamfit's src/numerics/closure.rs).
 
 const double beta3Coeffs[21] =
 {

@@ -12,7 +12,7 @@ Description
     a velocity gradient L, for the models Folgar-Tucker (FT), reduced strain
     closure (RSC), ARD-RSC, MRD, iARD-RPR and pARD-RPR, all closed with IBOF5.
     Same formulas and conventions as foamfit's Rust \c model module
-    (src/model.rs, which cites the papers and equations):
+    (src/numerics/model.rs, which cites the papers and equations):
 
     - \c L_ij = du_i/dx_j (NOTE: OpenFOAM's fvc::grad(U) is L^T),
       D = (L + L^T)/2, spin W = (L - L^T)/2, shear rate gd = sqrt(2 D:D);

@@ -12,7 +12,9 @@
 //! Each has `to_dict` (the entries in the order the case writers have always written
 //! them; writers add their comments with [`Dict::before`]) and `from_dict` (what the plugin
 //! reads, with its defaults, from a parsed dictionary). The keys and defaults are those of
-//! the C++ (`lookupOrDefault`/`get` in each `read`), documented in `of-plugin/README.md`.
+//! the C++ (`lookupOrDefault`/`get` in each `read`), documented in the `\table` of each
+//! plugin header; `tests/plugin_contract.rs` checks this file's keys and defaults against
+//! those tables, and the tables against the C++'s lookups.
 
 use crate::numerics::material::{directional_viscosities, PipesViscosities, ViscosityForm};
 use crate::numerics::model::{ModelKind, ModelSpec};

@@ -140,7 +140,7 @@ Foam::symmTensor Foam::functionObjects::fiberOrientation::integrateLocal
 ) const
 {
     // Classical RK4 with the stage sums in the order of foamfit's fixed-step
-    // integrator (src/integrate.rs: axpy, Scheme::Rk4)
+    // integrator (src/numerics/integrate.rs: axpy, Scheme::Rk4)
     const scalar h = dt/nSub;
     const scalar c[4] = {1.0/6.0, 1.0/3.0, 1.0/3.0, 1.0/6.0};
 

@@ -20,96 +20,22 @@ Description
         dA/dt + u.grad(A) = DA/Dt|model (A, L),    L_ij = du_i/dx_j
     \endverbatim
 
-    Discretisation, once per time step after the flow solution:
+    once per time step after the flow solution, as scalarTransport does:
     \verbatim
-        fvm::ddt(A) + fvm::div(phi, A) - fvm::Sp(fvc::div(phi), A) == R(A_old)
+        fvm::ddt(A) + fvm::div(phi, A) - fvm::Sp(fvc::div(phi), A) == R
     \endverbatim
-    (for a mass flux phi: fvm::ddt(rho, A), and the Sp term holds
-    fvc::ddt(rho) + fvc::div(phi); the right hand side is rho R). The model
-    rate R is an explicit source evaluated cell by cell at the old A and the
-    current velocity gradient, L = T(fvc::grad(U)) (with
-    maxStrainPerSubstep: the mean rate of the cell's local ODE over the step,
-    see below). The Sp term turns the
-    conservative div(phi, A) into the advective u.grad(A), so a uniform A stays
-    uniform whatever the continuity error; with the Euler ddt scheme and a
-    uniform A the update is then explicit Euler, A_new = A_old + dt R (to the
-    linear solver tolerance), as foamfit's "--scheme euler". Do not use a
-    "bounded" div scheme for A (it would subtract the Sp term a second time).
+    (for a mass flux: fvm::ddt(rho, A), fvc::ddt(rho) in the Sp term, rho R)
+    with R the model rate, evaluated cell by cell at the old A and
+    L = T(fvc::grad(U)). With the Euler ddt scheme a uniform A gets one
+    explicit Euler step, as foamfit's "--scheme euler". Optionally the source
+    is integrated with RK4 sub-steps (maxStrainPerSubstep), the step is
+    split into orientation cycles with the flow frozen (maxCourant), and A is
+    projected onto physical states (projection). A is registered under its
+    name (for the anisotropicViscosity fvOption) and written by write() at
+    the write times.
 
-    Optional sub-stepping of the model source (maxStrainPerSubstep s > 0;
-    off when absent or 0, and then the update is exactly the one above):
-    operator splitting. Each cell's local ODE dA/dt = rate(A, L), with the
-    cell's velocity gradient L frozen over the step, is integrated from the
-    old A over dt with n = max(1, ceil(dt |L|/s)) classical RK4 sub-steps of
-    dt/n (|L| the Frobenius norm; a ratio dt |L|/s less than a relative 1e-9
-    above a whole number is not rounded up, so that round-off in grad(U)
-    cannot give the cells of a uniform flow different n; the RK4 stages in
-    the order of foamfit's Scheme::Rk4; more than 1e6 sub-steps, or a
-    non-finite |L|, is a fatal error naming the cell), and
-    \verbatim
-        R = (A_end - A_old)/dt
-    \endverbatim
-    replaces R(A_old) as the explicit source of the same transport equation.
-    A uniform A then gets A_end (the local ODE to RK4 accuracy) instead of one
-    Euler step.
-    Why: the flow time step is set by the Courant number, not by the
-    orientation. In the injection-moulding plate case dt |L| reaches 0.5 to
-    1.4 near the walls; one explicit Euler step there leaves the positive
-    semi-definite set (eigenvalues down to -0.05; 249 of 8120 cells projected
-    every step) and is inaccurate. s = 0.05 gives 10 to 28 RK4 sub-steps in
-    those cells. In simple shear (Table 4 ARD-RSC from diag(1,0,0), 10 s) the
-    largest error against the converged ODE solution drops from 5.3e-2
-    (Euler) to 2.4e-7 at G dt = 0.5 (n = 10), and from 2.2e-1 to 1.9e-7 at
-    G dt = 1 (n = 20), with no projected cell (tests/plugin_substep.rs).
-    Cost: 4 n rate evaluations per cell and step instead of 1, in every cell
-    (n >= 1). The flow and the transport are unchanged, so the splitting
-    error of transport and source (first order in dt) remains where A is not
-    uniform.
-
-    Optional orientation sub-cycles (maxCourant c > 0; off when absent or 0):
-    with the flow of the time step frozen (phi and grad(U)), the transport
-    and the source are advanced in n = max(1, ceil(Co/c)) equal cycles of
-    dt/n, Co the largest Courant number of the step (0.5 sum|phi|/V dt, as
-    interFoam's). Each cycle is the update above over dt/n (explicit Euler
-    ddt, source with its sub-steps over dt/n, projection), so A sees at most
-    c per cycle however large the flow's step. Why: in creeping flow the
-    momentum is implicit and its Courant limit can be raised many times, but
-    the orientation is not: the source of the local ODE over a long step is
-    the mean rate over a strain dt|L| much larger than what the material
-    meets in the cell (10-16 in the plate's sprue foot at flow Co 10), and
-    the implicit transport smears what changes within the step. Cost: n
-    transport solves per time step; the sub-stepped source costs the same
-    in total (its sub-steps scale with dt/n). Volumetric phi only.
-
-    Equation relaxation (fvSolution relaxationFactors/equations) is applied
-    only for a factor below 1: OpenFOAM's fvMatrix::relax(1) is not the
-    identity (it lags A at inflow boundary faces), so a catch-all ".*" 1, as
-    in the interFoam tutorials, is ignored for A.
-
-    Boundary values come from A's boundary conditions (0/A). Cells with zero
-    shear rate get a zero diffusion term (no NaN).
-
-    Optional projection (as foamfit's integrators with --project): cells whose
-    smallest eigenvalue is negative, or with |tr A - 1| > 1e-12, are replaced
-    by their eigen-decomposition with negative eigenvalues clipped to zero,
-    renormalised to unit trace (the isotropic state if no positive eigenvalue
-    is left).
-
-    Log, each step: the smallest eigenvalue of A and max |tr A - 1| over all
-    cells (before projection), the number of projected cells (with
-    projection) and, with maxStrainPerSubstep, the largest n used and the
-    number of cells with n > 1 ("max substeps", "substepped cells"), and with
-    maxCourant the number of cycles ("cycles"); with several cycles the
-    eigenvalue and trace figures are the extremes over the cycles, the
-    projected cells their sum.
-
-    Writing: in v1912 function objects run after the solver has written the
-    time step, so a field with AUTO_WRITE would be written one step stale.
-    A is therefore registered with NO_WRITE and written by write() whenever
-    time().writeTime(), after it has been updated. A is registered on the
-    mesh under its name, so other code (the anisotropicViscosity fvOption)
-    can look it up; an A registered before this function object starts is
-    reused.
+    The discretisation, the log line, and the measurements behind the
+    options: docs/plugin.md.
 
 Usage
     Example of function object specification (controlDict):
@@ -132,13 +58,8 @@ Usage
 
             projection      on;
 
-            // Optional: integrate the orientation source with RK4
-            // sub-steps of at most this strain dt|L| each (absent or 0: one
-            // explicit Euler step per time step, the paper's scheme). Why:
-            // with a Courant-limited dt, dt|L| reached 0.5 to 1.4 near the
-            // walls of the injection-moulding plate; one Euler step there
-            // gave eigenvalues down to -0.05 (249 of 8120 cells projected
-            // every step). 0.05: 10 to 28 sub-steps in those cells.
+            // Optional: RK4 sub-steps of the source of at most this strain
+            // dt|L| each (absent or 0: one explicit Euler step per step)
             maxStrainPerSubstep 0.05;
 
             // Optional: at most this Courant number per orientation cycle
@@ -148,7 +69,8 @@ Usage
     }
     \endverbatim
 
-    and for A in fvSchemes / fvSolution:
+    and for A in fvSchemes / fvSolution (not a "bounded" div scheme: it
+    would subtract the Sp term a second time):
     \verbatim
         divSchemes { div(phi,A) Gauss upwind; }
         solvers

@@ -32,53 +32,27 @@ Description
     rhoCp = alpha (rho cp)_melt + (1 - alpha)(rho cp)_air and
     lambda = alpha lambda_melt + (1 - alpha) lambda_air.
 
-    Discretisation (as scalarTransport: implicit transport and diffusion,
-    explicit sources):
-    \verbatim
-        fvm::ddt(c) + fvm::div(phi, c) - fvm::Sp(fvc::div(phi), c) == alpha R
-
-        rhoCp fvm::ddt(T) + fvm::div(rhoCpPhi, T) - fvm::Sp(fvc::div(rhoCpPhi), T)
-          - fvm::laplacian(lambda, T) == Q,     rhoCpPhi = interpolate(rhoCp) phi
-    \endverbatim
-    i.e. eq. 8 in its advective form (rho cp DT/Dt, continuity subtracted):
-    with VOF, rhoCp jumps at the interface and its transport by phi is not
-    the solver's MULES transport of alpha, so the conservative form would
-    turn that mismatch into spurious heat sources; a uniform T (or c) stays
-    uniform whatever the continuity error. The sources R and Q are evaluated
-    cell by cell at the old T and c, so with U = 0, no conduction and the Euler
-    ddt scheme the update is explicit Euler of the coupled ODE
-    dc/dt = R, dT/dt = heatOfReaction R/cp (tests/plugin_thermal.rs).
-
-    Viscous heating tau:D, D = symm(grad U), with the kinematic matrix
-    viscosity nuM (the registered field 'nuMatrix' of the castroMacosko
-    viscosityModel, or a constant 'nu'):
+    Discretised as scalarTransport (implicit transport, in advective form,
+    and diffusion; the sources R and Q explicit, at the old T and c), cure
+    first. Q holds the exotherm and the viscous heating
+    tau:D, D = symm(grad U), with the kinematic matrix viscosity nuM (the
+    registered field 'nuMatrix' of the castroMacosko viscosityModel, or a
+    constant 'nu'):
     \verbatim
         Q_visc = 2 alpha rhoMelt nuM D:D                (no fiber stress field)
         Q_visc = 2 alpha rhoMelt k nuM D:D + rhoMix tauFiber:D
     \endverbatim
     where tauFiber is the registered explicit stress of the
-    anisotropicViscosity fvOption (kinematic, already phase-weighted by the
-    option's own 'phase'), rhoMix = alpha rhoMelt + (1 - alpha) rhoAir, and
-    k the factor castroMacosko publishes for nuMatrix (its implicitFactor,
-    Foam::matrixImplicitFactor), else implicitFactor here (with a constant
-    nu: the option's nuImplicit/nu). tauFiber is the total suspension stress
-    (eq. 9) minus the solver's implicit part 2 k nuM D, so the second form is
-    the full tau:D of eq. 9. Viscous heating of the air is neglected.
+    anisotropicViscosity fvOption, rhoMix = alpha rhoMelt + (1 - alpha)
+    rhoAir, and k the factor castroMacosko publishes for nuMatrix
+    (Foam::matrixImplicitFactor), else implicitFactor here (with a constant
+    nu: the option's nuImplicit/nu); the second form is the full tau:D of
+    eq. 9. Viscous heating of the air is neglected.
 
-    T and c are read from the start time (MUST_READ: the case provides 0/T
-    and 0/cure with their boundary conditions) and registered, so the
-    castroMacosko viscosity model finds them; fields registered before this
-    function object starts are reused. As for fiberOrientation they are
-    registered NO_WRITE and written by write() at write times, after the
-    update (v1912 runs function objects after the solver's write).
-
-    Log, each step: min/max of T and of c. The run stops with a FatalError
-    naming the cell, its centre, T and c when, before the solves, T is not
-    finite and > 0 K or c is not finite (with OpenFOAM's floating-point
-    trapping, on by default, exp(-E/(R T)) would otherwise end the run with a
-    bare SIGFPE), or the cure rate or heat source is not finite (possible
-    without trapping, FOAM_SIGFPE=false), and, after the solves, when T or c is
-    not finite (checked before c is clipped, which would hide a NaN).
+    T and cure are read from the start time (0/T, 0/cure) and registered for
+    the castroMacosko model, and written by write() at the write times. A
+    non-finite or non-positive T, or a non-finite cure, rate or heat source,
+    stops the run naming the cell. Details: docs/plugin.md.
 
 Usage
     Example of function object specification (controlDict):

@@ -29,67 +29,23 @@ Description
     \endverbatim
 
     i.e. tau = c1 A4:D + c2 (tr(D) A + (A:D) I) + 2 c3 (A.D + D.A)
-             + c4 tr(D) I + 2 eta23 D, with A4 from the IBOF5 closure of the
-    orientation tensor A (a registered volSymmTensorField, normally the one
-    transported by the fiberOrientation function object).
+             + c4 tr(D) I + 2 eta23 D (Foam::fiberStress), with A4 from the
+    IBOF5 closure of the orientation tensor A (a registered
+    volSymmTensorField, normally the one transported by the fiberOrientation
+    function object) and eq. 11 in one of three viscosityForms: printed (as
+    the paper), consistent (eta11 + 3 etaM: the Newtonian limit at phi -> 0)
+    or dinhArmstrong (Moldflow's form).
 
-    Implicit and explicit parts:
-    - the solver's own laminar viscosity (transportProperties nu, or
-      nuImplicit here) stays implicit in the momentum matrix, as
-      -div(2 nuImplicit dev(D));
-    - this option adds, explicitly, fvc::div(tauFiber) with
-      tauFiber = tau(A, D) - 2 nuImplicit dev(D), evaluated with the current
-      velocity gradient (the previous iterate) and the current A, so that
-      the sum is eq. 9. All fiber anisotropy is therefore explicit. For
-      stability the implicit viscosity must be at least the largest
-      directional viscosity of eq. 10 for the A at hand (aligned fibers: well
-      above eta23): with nu = eta23 the explicit remainder made the cuboid case
-      blow up at 6 s with A = diag(1,0,0); foamfit's cuboid case uses 1.1 times
-      the largest directional viscosity (docs/cuboid.md).
-
-    Non-isothermal, curing matrix: with 'nuField' the matrix viscosity is a
-    registered kinematic viscosity field, cell by cell (normally nuMatrix of
-    the castroMacosko viscosityModel), eqs. 10-11 are evaluated per cell with
-    it, and the implicit viscosity subtracted is k times the field, k the
-    factor the viscosity model publishes (castroMacosko's implicitFactor, see
-    Foam::matrixImplicitFactor), else this implicitFactor (default 1); both
-    given, they must agree. Without 'nuField' the constant nu (or mu)
-    and nuImplicit are used as before, with the same arithmetic.
-
-    The explicit stress tauFiber (kinematic, phase-weighted, as added to the
-    momentum equation) is also registered under its name at every
-    evaluation (NO_WRITE), for the viscous heating of the thermosetEnergy
-    function object.
-
-    Units: all viscosities here are kinematic (dynamic / density): the matrix
-    viscosity is given as nu, or as mu together with a constant rho. In
-    addSup(eqn) (incompressible solvers, pimpleFoam, simpleFoam) the source is
-    fvc::div(tauFiber); in addSup(rho, eqn) (interFoam, compressibleInterFoam,
-    rhoPimpleFoam, ...) it is fvc::div(rho tauFiber) with the solver's density
-    field, consistent with those solvers' rho*nu. Optionally the fiber stress
-    acts only in one phase: tauFiber is multiplied by the (clipped to [0,1])
-    phase fraction field named by 'phase'.
-
-    The Newtonian limit (viscosityForm): eq. 10 gives, for aligned fibers in
-    extension eps along them, tau11 - tau22 = eta11 eps, so its eta11 is the
-    suspension's whole extensional (Trouton) viscosity, 3 etaM without
-    fibers; eq. 11's eta11 is the fibers' increase alone. Three forms:
-    - printed (default): eqs. 10-11 as printed, to reproduce the paper. At
-      phi -> 0 they do not reduce to 2 etaM D: an isotropic A gives
-      1.6 etaM D, extension along aligned fibers no stress;
-    - consistent: eta11 + 3 etaM in eq. 10; at phi -> 0 every coefficient
-      but eta23's (and the tr(D) one) vanishes and tau = 2 etaM D;
-    - dinhArmstrong: Dinh & Armstrong (1984), Moldflow's form,
-      tau = 2 etaM D + etaM N A4:D with N = 4 phi r^2/(3 ln(pi/phi)) (aligned
-      fiber spacing; Batchelor's extensional increase), i.e. eq. 10 with
-      eta12 = eta23 = etaM and eta11 = (3 + N) etaM.
-
-    If the orientation field is not registered when first needed, it is read
-    from the start time's directory (MUST_READ, NO_WRITE) and registered;
-    without the fiberOrientation function object it then stays constant.
-
-    The divergence uses the scheme div(<tauName>) (default div(tauFiber)),
-    which must be given in fvSchemes.
+    The solver's own laminar viscosity (transportProperties nu, or
+    nuImplicit) stays implicit; this option adds explicitly
+    fvc::div(tauFiber), tauFiber = tau(A, D) - 2 nuImplicit dev(D) (or
+    fvc::div(rho tauFiber) in solvers with a density), optionally weighted
+    by a phase fraction. With nuField the matrix viscosity is a registered
+    field (castroMacosko's nuMatrix) and the implicit viscosity k times it,
+    k the factor the viscosity model publishes (Foam::matrixImplicitFactor).
+    tauFiber is registered for the viscous heating of thermosetEnergy. All
+    viscosities are kinematic. The implicit viscosity must cover the largest
+    directional viscosity for stability. Details: docs/plugin.md.
 
 Usage
     Example (constant/fvOptions or system/fvOptions):

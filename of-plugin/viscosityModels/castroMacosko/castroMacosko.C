@@ -73,7 +73,7 @@ void Foam::viscosityModels::castroMacosko::readCoeffs
             << exit(FatalIOError);
     }
 
-    // As foamfit's CastroMacosko::validate (src/thermoset.rs)
+    // As foamfit's CastroMacosko::validate (src/numerics/thermoset.rs)
     const auto require = [&](const char* key, scalar v, bool ok, const char* rule)
     {
         if (!ok || !std::isfinite(v))

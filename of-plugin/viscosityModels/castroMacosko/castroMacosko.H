@@ -22,46 +22,26 @@ Description
         gammaDot = sqrt(2) mag(symm(grad(U)))    (viscosityModel::strainRate())
     \endverbatim
 
-    with the temperature T and the degree of cure looked up by name in the
-    mesh registry at every correct() (normally the fields solved by the
-    thermosetEnergy function object); while a field is not registered, TDefault
-    (for T) or 0 (for cure) is used, e.g. for the viscosity the solver builds
-    before its first time step (function objects start after the transport
-    model), so TDefault should be the initial temperature. The solver corrects
-    the viscosity inside a time step, and thermosetEnergy updates T and cure
-    at its end: the viscosity of step n uses T and cure of step n - 1 (an
-    explicit coupling, as the fiber stress; tests/plugin_thermal.rs checks
-    exactly this with interFoam).
-
-    Gelation, numerically: the cure factor diverges at cure = alphaGel. The
-    viscosity is capped, eta = min(eta, etaMax), and eta = etaMax for
-    cure >= alphaGel and where eta0 overflows, so gelled melt flows like a very
-    viscous fluid instead of freezing. etaMax should be decades above the
-    processing viscosity but not so high that the momentum matrix becomes
-    ill-conditioned.
-
-    The model registers the kinematic matrix viscosity
+    with the temperature T and the degree of cure looked up by name at every
+    correct() (the fields thermosetEnergy solves; TDefault and 0 until they
+    are registered): the viscosity of a step uses T and cure of the step
+    before. Gelation is capped: eta = min(eta, etaMax), and etaMax from the
+    gel point on. The model registers the kinematic matrix viscosity
     \verbatim
         nuMatrix = eta/rho
     \endverbatim
-    (a volScalarField, name configurable, AUTO_WRITE) and returns to the solver
-    the implicit viscosity
+    (AUTO_WRITE, name configurable) and returns to the solver the implicit
+    viscosity
     \verbatim
         nu = implicitFactor*nuMatrix
     \endverbatim
-    Without fibers implicitFactor is 1. With the anisotropicViscosity fvOption
-    (nuField nuMatrix) the fiber stress is explicit and, for stability, the
-    implicit viscosity must cover the largest directional viscosity of the
-    suspension (eq. 10): foamfit sets implicitFactor to that ratio (times a
-    margin). This is the one place of the factor: it is registered as
-    implicitFactor(nuMatrix) (Foam::matrixImplicitFactor), from where the
-    option subtracts the same k*nuMatrix again (so the momentum equation
-    sees eq. 9 with eta = Castro-Macosko) and thermosetEnergy adds it back to
-    the viscous heating.
-
-    The expressions are evaluated in the order of foamfit's
-    src/thermoset.rs (CastroMacosko::eta), which tests/plugin_thermal.rs
-    compares cell by cell.
+    Without fibers implicitFactor is 1; with the anisotropicViscosity fvOption
+    (nuField nuMatrix) foamfit sets it to the largest directional viscosity
+    ratio of the suspension times a margin. This is the one place of the
+    factor: it is registered as implicitFactor(nuMatrix)
+    (Foam::matrixImplicitFactor), from where the fvOption and
+    thermosetEnergy read it. The expressions are evaluated in the order of
+    foamfit's CastroMacosko::eta. Details: docs/plugin.md.
 
 Usage
     In constant/transportProperties (pimpleFoam, simpleFoam) or in the phase
