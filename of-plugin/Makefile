@@ -39,6 +39,8 @@ LIB_SRCS := \
     core/fiberEigen.C \
     core/IBOF5.C \
     core/fiberOrientationModel.C \
+    core/fiberStress.C \
+    core/matrixImplicitFactor.C \
     functionObjects/fiberOrientation/fiberOrientation.C \
     functionObjects/thermosetEnergy/thermosetEnergy.C \
     fvOptions/anisotropicViscosity/anisotropicViscosity.C \

@@ -1,6 +1,7 @@
 //! The contract between foamfit and its OpenFOAM plugin (`of-plugin/`): the plugin's
-//! dictionaries as typed values, the plugin's model names, and the one rule for the
-//! viscosity the solver treats implicitly.
+//! dictionaries as typed values, the plugin's model names, the fiber stress its
+//! `anisotropicViscosity` fvOption adds, and the one rule for the viscosity the solver
+//! treats implicitly.
 //!
 //! * [`FiberOrientation`]: the `fiberOrientation` function object (`system/controlDict`);
 //! * [`AnisotropicViscosity`]: the `anisotropicViscosity` fvOption (`constant/fvOptions`);
@@ -11,10 +12,13 @@
 //! Each has `to_dict` (the entries in the order the case writers have always written
 //! them; writers add their comments with [`Dict::before`]) and `from_dict` (what the plugin
 //! reads, with its defaults, from a parsed dictionary). The keys and defaults are those of
-//! the C++ (`lookupOrDefault`/`get` in each `read`), documented in `of-plugin/README.md`.
+//! the C++ (`lookupOrDefault`/`get` in each `read`), documented in the `\table` of each
+//! plugin header; `tests/plugin_contract.rs` checks this file's keys and defaults against
+//! those tables, and the tables against the C++'s lookups.
 
 use crate::numerics::material::{directional_viscosities, PipesViscosities, ViscosityForm};
 use crate::numerics::model::{ModelKind, ModelSpec};
+use crate::numerics::tensor::{SymTensor, Tensor4};
 use crate::numerics::thermoset::{CastroMacosko, KamalSourour};
 use crate::openfoam::format::dict::{Dict, Value};
 use crate::openfoam::format::error::FoamError;
@@ -22,7 +26,9 @@ use crate::openfoam::format::field::read_dict;
 use crate::openfoam::format::parse::{EntryValue, FoamDict, TokenKind};
 
 /// The plugin's model names: (kind, the name foamfit writes, every spelling the plugin
-/// accepts, lower case; `fiberOrientationModel::modelTypeFromName`).
+/// accepts, lower case). The C++ has the same table (`modelNames` in
+/// `of-plugin/core/fiberOrientationModel.C`); `tests/plugin_contract.rs` compares the two
+/// through `foamfitFiberRates -models` and `-model`.
 const MODEL_NAMES: [(ModelKind, &str, &[&str]); 7] = [
     (ModelKind::Jeffery, "Jeffery", &["jeffery"]),
     (
@@ -58,6 +64,16 @@ pub fn model_name(kind: ModelKind) -> &'static str {
         .expect("every model kind has a plugin name")
 }
 
+/// Every spelling of `kind` the plugin accepts, in lower case (it matches
+/// case-insensitively); the first is [`model_name`]'s in lower case.
+pub fn model_spellings(kind: ModelKind) -> &'static [&'static str] {
+    MODEL_NAMES
+        .iter()
+        .find(|(k, _, _)| *k == kind)
+        .map(|(_, _, s)| *s)
+        .expect("every model kind has a plugin name")
+}
+
 /// The model a `model` entry names, as the plugin reads it (case-insensitive).
 pub fn model_from_name(name: &str) -> Option<ModelKind> {
     let lower = name.to_ascii_lowercase();
@@ -65,6 +81,51 @@ pub fn model_from_name(name: &str) -> Option<ModelKind> {
         .iter()
         .find(|(_, _, spellings)| spellings.contains(&lower.as_str()))
         .map(|(k, _, _)| *k)
+}
+
+/// The suspension's viscous stress of eqs. 9-10, `tau_ij = eta_ijkl D_kl`, for the
+/// directional viscosities `eta` (eq. 11 in a [`ViscosityForm`]), the orientation `a`, its
+/// fourth-order tensor `a4` (the plugin: IBOF5) and the rate of deformation `d`:
+/// `tau = c1 A4:D + c2 (tr(D) A + (A:D) I) + 2 c3 (A.D + D.A) + c4 tr(D) I + 2 eta23 D`
+/// with `c1 = eta11 - 4 eta12 + eta23`, `c2 = eta23 - eta11/3`, `c3 = eta12 - eta23`,
+/// `c4 = eta11/9 - eta23` (the plugin's `fiberStress::extraStress` before the implicit
+/// part is taken off). The `tr(D)` terms vanish for an incompressible flow.
+pub fn fiber_stress(
+    eta: &PipesViscosities,
+    a: &SymTensor,
+    a4: &Tensor4,
+    d: &SymTensor,
+) -> SymTensor {
+    let c1 = eta.eta11 - 4.0 * eta.eta12 + eta.eta23;
+    let c2 = eta.eta23 - eta.eta11 / 3.0;
+    let c3 = eta.eta12 - eta.eta23;
+    let c4 = eta.eta11 / 9.0 - eta.eta23;
+    let tr_d = d.trace();
+    a4.ddot(d)
+        .scale(c1)
+        .add(
+            &a.scale(tr_d)
+                .add(&SymTensor::IDENTITY.scale(a.ddot(d)))
+                .scale(c2),
+        )
+        // A.D + D.A = 2 sym(A.D)
+        .add(&a.dot_sym(d).scale(4.0 * c3))
+        .add(&SymTensor::IDENTITY.scale(c4 * tr_d))
+        .add(&d.scale(2.0 * eta.eta23))
+}
+
+/// What the `anisotropicViscosity` fvOption adds to the momentum equation explicitly
+/// (its `tauFiber`, before the phase weighting): [`fiber_stress`] minus the part
+/// `2 nu_implicit dev(D)` the solver treats implicitly.
+pub fn explicit_fiber_stress(
+    eta: &PipesViscosities,
+    a: &SymTensor,
+    a4: &Tensor4,
+    d: &SymTensor,
+    nu_implicit: f64,
+) -> SymTensor {
+    let dev_d = d.sub(&SymTensor::IDENTITY.scale(d.trace() / 3.0));
+    fiber_stress(eta, a, a4, d).sub(&dev_d.scale(2.0 * nu_implicit))
 }
 
 /// Factor on [`max_directional_viscosity`] for the implicit viscosity. The bound holds
@@ -402,10 +463,11 @@ pub enum MatrixViscosity {
     /// `nu` (kinematic, m2/s), and `nuImplicit` (None: the solver's `nu`).
     Constant { nu: f64, nu_implicit: Option<f64> },
     /// `nuField` (a registered kinematic viscosity field, e.g. `castroMacosko`'s
-    /// `nuMatrix`) and `implicitFactor` (the solver's viscosity over the field's).
+    /// `nuMatrix`) and `implicitFactor` (the solver's viscosity over the field's; None:
+    /// the one the field's viscosity model publishes, see [`CastroMacoskoDict`], else 1).
     Field {
         nu_field: &'static str,
-        implicit_factor: f64,
+        implicit_factor: Option<f64>,
     },
 }
 
@@ -458,7 +520,9 @@ impl AnisotropicViscosity {
                 implicit_factor,
             } => {
                 c.push_entry("nuField", Value::word(nu_field));
-                c.push_entry("implicitFactor", implicit_factor);
+                if let Some(k) = implicit_factor {
+                    c.push_entry("implicitFactor", k);
+                }
             }
         }
         Dict::new()
@@ -480,7 +544,7 @@ impl AnisotropicViscosity {
         let matrix = match (c.get_word("nuField"), c.get_f64("nu"), c.get_f64("mu")) {
             (Some("nuMatrix"), None, None) => MatrixViscosity::Field {
                 nu_field: "nuMatrix",
-                implicit_factor: c.get_f64("implicitFactor").unwrap_or(1.0),
+                implicit_factor: c.get_f64("implicitFactor"),
             },
             (Some(f), None, None) => {
                 return Err(bad(format!("nuField '{f}': foamfit knows only nuMatrix")))
@@ -527,7 +591,10 @@ pub struct CastroMacoskoDict {
     pub model: CastroMacosko,
     /// `rho` (kg/m3): `nu = eta/rho`.
     pub rho: f64,
-    /// `implicitFactor`: the solver's viscosity over `nuMatrix` (default 1).
+    /// `implicitFactor`: the solver's viscosity over `nuMatrix` (default 1). The one
+    /// place of the factor: the plugin publishes it as `implicitFactor(nuMatrix)`, and the
+    /// `anisotropicViscosity` fvOption and `thermosetEnergy` read it from there
+    /// (`of-plugin/core/matrixImplicitFactor.H`); their own entry, if given, must agree.
     pub implicit_factor: f64,
     /// `TDefault` (K): the temperature until `T` is registered.
     pub t_default: f64,
@@ -612,8 +679,9 @@ pub struct ThermosetEnergy {
     pub libs: Vec<String>,
     /// `phase`: the melt's VOF phase fraction (interFoam; then `air` is needed).
     pub phase: Option<String>,
-    /// `implicitFactor`: = the castroMacosko and anisotropicViscosity one.
-    pub implicit_factor: f64,
+    /// `implicitFactor` (None: with `nuMatrix`, the castroMacosko one, which foamfit
+    /// writes; given, it must agree with it).
+    pub implicit_factor: Option<f64>,
     pub viscous_heating: bool,
     pub melt: PhaseThermal,
     pub air: Option<PhaseThermal>,
@@ -639,8 +707,11 @@ impl ThermosetEnergy {
             .entry("phi", Value::word("phi"))
             .entry("U", Value::word("U"))
             .entry("nuMatrix", Value::word("nuMatrix"))
-            .entry("tauFiber", Value::word("tauFiber"))
-            .entry("implicitFactor", self.implicit_factor)
+            .entry("tauFiber", Value::word("tauFiber"));
+        if let Some(k) = self.implicit_factor {
+            d.push_entry("implicitFactor", k);
+        }
+        let mut d = d
             .entry(
                 "viscousHeating",
                 Value::word(if self.viscous_heating { "yes" } else { "no" }),
@@ -693,7 +764,7 @@ impl ThermosetEnergy {
                 None => None,
             },
             phase,
-            implicit_factor: d.get_f64("implicitFactor").unwrap_or(1.0),
+            implicit_factor: d.get_f64("implicitFactor"),
             viscous_heating: switch(d, "viscousHeating").unwrap_or(true),
             melt: PhaseThermal::from_dict(d, "melt")?,
             cure,
@@ -705,7 +776,6 @@ impl ThermosetEnergy {
 mod tests {
     use super::*;
     use crate::numerics::closure::ClosureKind;
-    use crate::numerics::tensor::{SymTensor, Tensor4};
     use crate::openfoam::format::dict::FoamFileWriter;
     use crate::openfoam::format::parse::parse_bytes;
     use std::path::Path;
@@ -725,13 +795,15 @@ mod tests {
 
     #[test]
     fn model_names_round_trip_and_take_the_plugins_spellings() {
-        for kind in [
-            ModelKind::Jeffery,
-            ModelKind::FolgarTucker,
-            ModelKind::Rsc,
-            ModelKind::ArdRsc,
-        ] {
+        for kind in ModelKind::ALL {
             assert_eq!(model_from_name(model_name(kind)), Some(kind));
+            assert_eq!(
+                model_spellings(kind)[0],
+                model_name(kind).to_ascii_lowercase()
+            );
+            for s in model_spellings(kind) {
+                assert_eq!(model_from_name(&s.to_ascii_uppercase()), Some(kind));
+            }
         }
         assert_eq!(
             model_from_name("Folgar-Tucker"),
@@ -803,9 +875,16 @@ mod tests {
             (
                 MatrixViscosity::Field {
                     nu_field: "nuMatrix",
-                    implicit_factor: 3.6,
+                    implicit_factor: Some(3.6),
                 },
                 ViscosityForm::DinhArmstrong,
+            ),
+            (
+                MatrixViscosity::Field {
+                    nu_field: "nuMatrix",
+                    implicit_factor: None,
+                },
+                ViscosityForm::Consistent,
             ),
         ] {
             let av = AnisotropicViscosity {
@@ -838,7 +917,7 @@ mod tests {
         let te = ThermosetEnergy {
             libs: vec!["libfoamfitFiber.so".into()],
             phase: Some("alpha.melt".into()),
-            implicit_factor: 3.6,
+            implicit_factor: None,
             viscous_heating: true,
             melt: PhaseThermal {
                 rho: 1270.0,
@@ -1074,5 +1153,44 @@ mod tests {
             "IBOF5 reaches {ibof_ratio} x the bound"
         );
         eprintln!("IBOF5: largest effective viscosity / bound = {ibof_ratio:.4}");
+    }
+    #[test]
+    fn fiber_stress_is_eq_10_contracted() {
+        // Random exact states, IBOF5 and exact A4, deformations with and without a trace
+        // (the tr(D) terms), every viscosity form: the contracted form against the full
+        // index sum of eqs. 9-10.
+        let mut rng = Lcg(5);
+        for form in ViscosityForm::ALL {
+            let eta = directional_viscosities(form, 0.7, 0.15, 18.0);
+            for n in 0..300 {
+                let k = 1 + n % 4;
+                let ps: Vec<[f64; 3]> = (0..k).map(|_| rng.unit()).collect();
+                let ws = vec![1.0 / k as f64; k];
+                let (a, exact_a4) = exact(&ps, &ws);
+                let mut d = rng.traceless();
+                if n % 2 == 1 {
+                    let t = 2.0 * rng.next() - 1.0;
+                    (0..3).for_each(|i| d[i][i] += t);
+                }
+                let ds = SymTensor([d[0][0], d[0][1], d[0][2], d[1][1], d[1][2], d[2][2]]);
+                for a4 in [exact_a4, ClosureKind::Ibof5.build().a4(&a)] {
+                    let full = tau(&eta, &a, &a4, &d);
+                    let full = SymTensor([
+                        full[0][0], full[0][1], full[0][2], full[1][1], full[1][2], full[2][2],
+                    ]);
+                    let scale = full.0.iter().fold(eta.eta11, |m, x| m.max(x.abs()));
+                    let got = fiber_stress(&eta, &a, &a4, &ds);
+                    assert!(
+                        got.max_abs_diff(&full) <= 1e-13 * scale,
+                        "{form}: {got:?} vs {full:?}"
+                    );
+                    // The explicit part: the implicit 2 nu dev(D) off, the rest unchanged.
+                    let nu = 3.0;
+                    let explicit = explicit_fiber_stress(&eta, &a, &a4, &ds, nu);
+                    let dev = ds.sub(&SymTensor::IDENTITY.scale(ds.trace() / 3.0));
+                    assert!(explicit.add(&dev.scale(2.0 * nu)).max_abs_diff(&got) <= 1e-13 * scale);
+                }
+            }
+        }
     }
 }

@@ -32,53 +32,27 @@ Description
     rhoCp = alpha (rho cp)_melt + (1 - alpha)(rho cp)_air and
     lambda = alpha lambda_melt + (1 - alpha) lambda_air.
 
-    Discretisation (as scalarTransport: implicit transport and diffusion,
-    explicit sources):
-    \verbatim
-        fvm::ddt(c) + fvm::div(phi, c) - fvm::Sp(fvc::div(phi), c) == alpha R
-
-        rhoCp fvm::ddt(T) + fvm::div(rhoCpPhi, T) - fvm::Sp(fvc::div(rhoCpPhi), T)
-          - fvm::laplacian(lambda, T) == Q,     rhoCpPhi = interpolate(rhoCp) phi
-    \endverbatim
-    i.e. eq. 8 in its advective form (rho cp DT/Dt, continuity subtracted):
-    with VOF, rhoCp jumps at the interface and its transport by phi is not
-    the solver's MULES transport of alpha, so the conservative form would
-    turn that mismatch into spurious heat sources; a uniform T (or c) stays
-    uniform whatever the continuity error. The sources R and Q are evaluated
-    cell by cell at the old T and c, so with U = 0, no conduction and the Euler
-    ddt scheme the update is explicit Euler of the coupled ODE
-    dc/dt = R, dT/dt = heatOfReaction R/cp (tests/plugin_thermal.rs).
-
-    Viscous heating tau:D, D = symm(grad U), with the kinematic matrix
-    viscosity nuM (the registered field 'nuMatrix' of the castroMacosko
-    viscosityModel, or a constant 'nu'):
+    Discretised as scalarTransport (implicit transport, in advective form,
+    and diffusion; the sources R and Q explicit, at the old T and c), cure
+    first. Q holds the exotherm and the viscous heating
+    tau:D, D = symm(grad U), with the kinematic matrix viscosity nuM (the
+    registered field 'nuMatrix' of the castroMacosko viscosityModel, or a
+    constant 'nu'):
     \verbatim
         Q_visc = 2 alpha rhoMelt nuM D:D                (no fiber stress field)
         Q_visc = 2 alpha rhoMelt k nuM D:D + rhoMix tauFiber:D
     \endverbatim
     where tauFiber is the registered explicit stress of the
-    anisotropicViscosity fvOption (kinematic, already phase-weighted by the
-    option's own 'phase'), rhoMix = alpha rhoMelt + (1 - alpha) rhoAir, and
-    k = implicitFactor. tauFiber is the total suspension stress (eq. 9) minus
-    the solver's implicit part 2 k nuM D, so the second form is the full
-    tau:D of eq. 9; give here the same implicitFactor as the option and the
-    castroMacosko model (with a constant-nu option: nuImplicit/nu). Viscous
-    heating of the air is neglected.
+    anisotropicViscosity fvOption, rhoMix = alpha rhoMelt + (1 - alpha)
+    rhoAir, and k the factor castroMacosko publishes for nuMatrix
+    (Foam::matrixImplicitFactor), else implicitFactor here (with a constant
+    nu: the option's nuImplicit/nu); the second form is the full tau:D of
+    eq. 9. Viscous heating of the air is neglected.
 
-    T and c are read from the start time (MUST_READ: the case provides 0/T
-    and 0/cure with their boundary conditions) and registered, so the
-    castroMacosko viscosity model finds them; fields registered before this
-    function object starts are reused. As for fiberOrientation they are
-    registered NO_WRITE and written by write() at write times, after the
-    update (v1912 runs function objects after the solver's write).
-
-    Log, each step: min/max of T and of c. The run stops with a FatalError
-    naming the cell, its centre, T and c when, before the solves, T is not
-    finite and > 0 K or c is not finite (with OpenFOAM's floating-point
-    trapping, on by default, exp(-E/(R T)) would otherwise end the run with a
-    bare SIGFPE), or the cure rate or heat source is not finite (possible
-    without trapping, FOAM_SIGFPE=false), and, after the solves, when T or c is
-    not finite (checked before c is clipped, which would hide a NaN).
+    T and cure are read from the start time (0/T, 0/cure) and registered for
+    the castroMacosko model, and written by write() at the write times. A
+    non-finite or non-positive T, or a non-finite cure, rate or heat source,
+    stops the run naming the cell. Details: docs/plugin.md.
 
 Usage
     Example of function object specification (controlDict):
@@ -97,7 +71,7 @@ Usage
             U               U;
             nuMatrix        nuMatrix;       // or a constant:  nu 0.787;
             tauFiber        tauFiber;
-            implicitFactor  1;
+            // implicitFactor 1;         // only without castroMacosko
             viscousHeating  yes;
 
             melt { rho 1270; cp 1500; lambda 0.5; }
@@ -145,10 +119,10 @@ Usage
         nuMatrix       | Kinematic matrix viscosity field       | nuMatrix or nu |
         nu             | Constant kinematic matrix viscosity [m2/s] | nuMatrix or nu |
         tauFiber       | Registered fiber stress field, if any  | no  | tauFiber
-        implicitFactor | The solver's implicit viscosity / nuM (with tauFiber) | no | 1
+        implicitFactor | The solver's implicit viscosity / nuM (with tauFiber) | no | the viscosity model's, else 1
         viscousHeating | Include tau:D                          | no  | yes
         melt           | rho [kg/m3], cp [J/(kg K)], lambda [W/(m K)] | yes |
-        air            | as melt, for the other phase           | with phase |
+        air            | rho, cp, lambda of the other phase     | with phase |
         kamalSourour   | A1, E1, A2, E2, m, n, heatOfReaction   | yes |
     \endtable
 
@@ -171,6 +145,7 @@ SourceFiles
 
 #include "fvMeshFunctionObject.H"
 #include "volFields.H"
+#include "surfaceFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -209,8 +184,11 @@ class thermosetEnergy
         //- Name of the registered fiber stress field
         word tauFiberName_;
 
-        //- The solver's implicit viscosity over nuM (with tauFiber)
+        //- The solver's implicit viscosity over nuM (with tauFiber): the
+        //  implicitFactor entry, if given (implicitFactorGiven_); with
+        //  nuMatrix the viscosity model's factor (matrixImplicitFactor)
         scalar implicitFactor_;
+        bool implicitFactorGiven_;
 
         //- Include the viscous heating
         bool viscousHeating_;
@@ -245,6 +223,50 @@ class thermosetEnergy
 
         //- Kamal-Sourour rate (foamfit's KamalSourour::rate)
         scalar cureRate(const scalar T, const scalar cure) const;
+
+        //- The flux field, FatalError unless volumetric
+        const surfaceScalarField& volumetricFlux() const;
+
+        //- The phase fraction clipped to [0, 1] (1 without phase)
+        tmp<volScalarField> meltFraction() const;
+
+        //- A zero source field "<type>:what" with dimensions dims
+        tmp<volScalarField::Internal> sourceField
+        (
+            const word& what,
+            const dimensionSet& dims
+        ) const;
+
+        //- FatalError naming the cell unless T is finite and > 0 and the
+        //  cure finite (before the sources are evaluated)
+        void checkState
+        (
+            const volScalarField& T,
+            const volScalarField& cure
+        ) const;
+
+        //- Add tau:D to the heat source Q (see Description)
+        void addViscousHeating(const scalarField& alpha, scalarField& Q) const;
+
+        //- Solve the cure equation with its source, check and clip the cure
+        void solveCure
+        (
+            volScalarField& cure,
+            const surfaceScalarField& phi,
+            const volScalarField::Internal& cureSource,
+            const volScalarField& T
+        ) const;
+
+        //- Solve the energy equation with the heat source, check T
+        void solveEnergy
+        (
+            volScalarField& T,
+            const surfaceScalarField& phi,
+            const volScalarField& rhoCp,
+            const volScalarField& lambda,
+            const volScalarField::Internal& heat,
+            const volScalarField& cure
+        ) const;
 
         //- FatalError naming the cell (and its T and cure) if a value of
         //  the cell field f, called what, is not finite

@@ -7,12 +7,11 @@ License
 \*---------------------------------------------------------------------------*/
 
 #include "anisotropicViscosity.H"
-#include "IBOF5.H"
+#include "matrixImplicitFactor.H"
 #include "fvMatrices.H"
 #include "fvcDiv.H"
 #include "fvcGrad.H"
 #include "IOdictionary.H"
-#include "mathematicalConstants.H"
 #include "addToRunTimeSelectionTable.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
@@ -32,18 +31,6 @@ namespace fv
 }
 }
 
-const Foam::scalar Foam::fv::anisotropicViscosity::phiMax =
-    Foam::constant::mathematical::pi/Foam::sqrt(12.0);
-
-const Foam::Enum<Foam::fv::anisotropicViscosity::viscosityForm>
-Foam::fv::anisotropicViscosity::viscosityFormNames
-({
-    { viscosityForm::printed, "printed" },
-    { viscosityForm::consistent, "consistent" },
-    { viscosityForm::dinhArmstrong, "dinhArmstrong" },
-});
-
-
 // * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * * //
 
 void Foam::fv::anisotropicViscosity::readCoeffs()
@@ -57,17 +44,18 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     volumeFraction_ = coeffs_.get<scalar>("volumeFraction");
     aspectRatio_ = coeffs_.get<scalar>("aspectRatio");
-    form_ = viscosityFormNames.lookupOrDefault
+    form_ = fiberStress::viscosityFormNames.lookupOrDefault
     (
         "viscosityForm",
         coeffs_,
         viscosityForm::printed
     );
 
-    if (!(volumeFraction_ >= 0 && volumeFraction_ < phiMax))
+    if (!(volumeFraction_ >= 0 && volumeFraction_ < fiberStress::phiMax))
     {
         FatalIOErrorInFunction(coeffs_)
-            << "volumeFraction must be in [0, pi/sqrt(12) = " << phiMax
+            << "volumeFraction must be in [0, pi/sqrt(12) = "
+            << fiberStress::phiMax
             << "), got " << volumeFraction_ << exit(FatalIOError);
     }
     if (!(aspectRatio_ >= 1 && aspectRatio_ < GREAT))
@@ -91,8 +79,14 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
     }
     if (hasField)
     {
-        // Cellwise matrix viscosity; implicit part implicitFactor times it
-        implicitFactor_ = coeffs_.lookupOrDefault<scalar>("implicitFactor", 1);
+        // Cellwise matrix viscosity; implicit part implicitFactor times it,
+        // the factor of the viscosity model (matrixImplicitFactor) or this
+        implicitFactorGiven_ =
+            coeffs_.readIfPresent("implicitFactor", implicitFactor_);
+        if (!implicitFactorGiven_)
+        {
+            implicitFactor_ = 1;
+        }
         if (!(implicitFactor_ >= 0 && implicitFactor_ < GREAT))
         {
             FatalIOErrorInFunction(coeffs_)
@@ -113,10 +107,18 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
         Info<< indent << "anisotropicViscosity " << name_ << ": field "
             << AName_ << ", phi " << volumeFraction_ << ", r "
-            << aspectRatio_ << ", " << viscosityFormNames[form_]
+            << aspectRatio_ << ", " << fiberStress::viscosityFormNames[form_]
             << " form, matrix viscosity from the field "
-            << nuFieldName_ << ", implicit viscosity " << implicitFactor_
-            << "*" << nuFieldName_ << " (kinematic)" << endl;
+            << nuFieldName_ << ", implicit viscosity ";
+        if (implicitFactorGiven_)
+        {
+            Info<< implicitFactor_;
+        }
+        else
+        {
+            Info<< matrixImplicitFactor::objectName(nuFieldName_);
+        }
+        Info<< "*" << nuFieldName_ << " (kinematic)" << endl;
         return;
     }
     if (coeffs_.found("implicitFactor"))
@@ -158,48 +160,9 @@ void Foam::fv::anisotropicViscosity::readCoeffs()
 
     Info<< indent << "anisotropicViscosity " << name_ << ": field " << AName_
         << ", phi " << volumeFraction_ << ", r " << aspectRatio_
-        << ", " << viscosityFormNames[form_] << " form"
+        << ", " << fiberStress::viscosityFormNames[form_] << " form"
         << ", nu " << nuM_ << ": eta11 " << eta11_ << ", eta12 " << eta12_
         << ", eta23 " << eta23_ << " (kinematic)" << endl;
-}
-
-
-void Foam::fv::anisotropicViscosity::pipesViscosities
-(
-    const scalar nuM,
-    scalar& eta11,
-    scalar& eta12,
-    scalar& eta23
-) const
-{
-    // Kinematic: all three scale with the matrix viscosity. The same
-    // arithmetic as foamfit's material::directional_viscosities.
-    if (form_ == viscosityForm::dinhArmstrong)
-    {
-        // N = 4 phi r^2/(3 ln(pi/phi)); 0 without fibers
-        const scalar N =
-            volumeFraction_ > 0
-          ? 4*volumeFraction_*aspectRatio_*aspectRatio_
-           /(3*Foam::log(constant::mathematical::pi/volumeFraction_))
-          : 0;
-        eta11 = nuM*(3 + N);
-        eta12 = nuM;
-        eta23 = nuM;
-        return;
-    }
-
-    // Eq. 11
-    const scalar f = volumeFraction_/phiMax;
-    const scalar sf = Foam::sqrt(f);
-    eta11 = nuM*volumeFraction_/2*(sf/(1 - sf))*sqr(aspectRatio_);
-    eta12 = nuM/2*(2 - sf)/(1 - sf);
-    eta23 = nuM/sqr(1 - f);
-    if (form_ == viscosityForm::consistent)
-    {
-        // The matrix's Trouton viscosity: eq. 10's eta11 is the whole
-        // extensional viscosity, eq. 11's the fibers' increase
-        eta11 += 3*nuM;
-    }
 }
 
 
@@ -263,34 +226,54 @@ Foam::fv::anisotropicViscosity::orientationField() const
 }
 
 
-Foam::symmTensor Foam::fv::anisotropicViscosity::extraStress
-(
-    const symmTensor& A,
-    const tensor& gradU,
-    const scalar eta11,
-    const scalar eta12,
-    const scalar eta23,
-    const scalar nuImplicit
-)
+Foam::scalar Foam::fv::anisotropicViscosity::fieldImplicitFactor()
 {
-    // D is the same for L and L^T = grad(U)
-    const symmTensor D = symm(gradU);
-    const scalar trD = tr(D);
-    const symmTensor A4D = IBOF5::contract(A, D);
+    const scalar k = matrixImplicitFactor::lookup
+    (
+        mesh_,
+        nuFieldName_,
+        implicitFactorGiven_,
+        implicitFactor_,
+        "anisotropicViscosity " + name_
+    );
+    if (!factorLogged_)
+    {
+        factorLogged_ = true;
+        if (matrixImplicitFactor::published(mesh_, nuFieldName_))
+        {
+            Info<< "anisotropicViscosity " << name_ << ": implicit"
+                << " viscosity " << k << "*" << nuFieldName_ << " ("
+                << matrixImplicitFactor::objectName(nuFieldName_)
+                << " of the viscosity model)" << endl;
+        }
+    }
+    return k;
+}
 
-    const scalar c1 = eta11 - 4*eta12 + eta23;
-    const scalar c2 = eta23 - eta11/3;
-    const scalar c3 = eta12 - eta23;
-    const scalar c4 = eta11/9 - eta23;
 
-    const symmTensor tau =
-        c1*A4D
-      + c2*(trD*A + (A && D)*symmTensor::I)
-      + 2*c3*twoSymm(A & D)
-      + c4*trD*symmTensor::I
-      + 2*eta23*D;
+void Foam::fv::anisotropicViscosity::weightByPhase
+(
+    volSymmTensorField& tau
+) const
+{
+    const volScalarField& alpha =
+        mesh_.lookupObject<volScalarField>(phaseName_);
 
-    return tau - 2*nuImplicit*dev(D);
+    symmTensorField& taui = tau.primitiveFieldRef();
+    forAll(taui, celli)
+    {
+        taui[celli] *= min(max(alpha[celli], scalar(0)), scalar(1));
+    }
+    volSymmTensorField::Boundary& taubf = tau.boundaryFieldRef();
+    forAll(taubf, patchi)
+    {
+        const fvPatchScalarField& alphap = alpha.boundaryField()[patchi];
+        fvPatchSymmTensorField& taup = taubf[patchi];
+        forAll(taup, facei)
+        {
+            taup[facei] *= min(max(alphap[facei], scalar(0)), scalar(1));
+        }
+    }
 }
 
 
@@ -333,7 +316,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
         const tensorField& gradUi = gradU.primitiveField();
         forAll(taui, celli)
         {
-            taui[celli] = extraStress
+            taui[celli] = fiberStress::extraStress
             (
                 Ai[celli], gradUi[celli],
                 eta11_, eta12_, eta23_, nuImplicit_
@@ -347,7 +330,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
             const fvPatchTensorField& gradUp = gradU.boundaryField()[patchi];
             forAll(taup, facei)
             {
-                taup[facei] = extraStress
+                taup[facei] = fiberStress::extraStress
                 (
                     Ap[facei], gradUp[facei],
                     eta11_, eta12_, eta23_, nuImplicit_
@@ -370,6 +353,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
                 << exit(FatalError);
         }
         const volScalarField& nuM = *nuPtr;
+        const scalar k = fieldImplicitFactor();
 
         scalar e11, e12, e23;
 
@@ -379,10 +363,10 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
         forAll(taui, celli)
         {
             pipesViscosities(nuM[celli], e11, e12, e23);
-            taui[celli] = extraStress
+            taui[celli] = fiberStress::extraStress
             (
                 Ai[celli], gradUi[celli],
-                e11, e12, e23, implicitFactor_*nuM[celli]
+                e11, e12, e23, k*nuM[celli]
             );
         }
 
@@ -395,10 +379,10 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
             forAll(taup, facei)
             {
                 pipesViscosities(nuMp[facei], e11, e12, e23);
-                taup[facei] = extraStress
+                taup[facei] = fiberStress::extraStress
                 (
                     Ap[facei], gradUp[facei],
-                    e11, e12, e23, implicitFactor_*nuMp[facei]
+                    e11, e12, e23, k*nuMp[facei]
                 );
             }
         }
@@ -406,23 +390,7 @@ Foam::fv::anisotropicViscosity::tauFiber(const volVectorField& U)
 
     if (phaseName_ != "none")
     {
-        const volScalarField& alpha =
-            mesh_.lookupObject<volScalarField>(phaseName_);
-
-        symmTensorField& taui = tau.primitiveFieldRef();
-        forAll(taui, celli)
-        {
-            taui[celli] *= min(max(alpha[celli], scalar(0)), scalar(1));
-        }
-        forAll(taubf, patchi)
-        {
-            const fvPatchScalarField& alphap = alpha.boundaryField()[patchi];
-            fvPatchSymmTensorField& taup = taubf[patchi];
-            forAll(taup, facei)
-            {
-                taup[facei] *= min(max(alphap[facei], scalar(0)), scalar(1));
-            }
-        }
+        weightByPhase(tau);
     }
 
     // Coupled patches take the neighbour values
@@ -492,11 +460,13 @@ Foam::fv::anisotropicViscosity::anisotropicViscosity
     nuImplicitSet_(false),
     nuFieldName_(),
     implicitFactor_(1),
+    implicitFactorGiven_(false),
     eta11_(0),
     eta12_(0),
     eta23_(0),
     calledPlain_(false),
-    calledRho_(false)
+    calledRho_(false),
+    factorLogged_(false)
 {
     readCoeffs();
 }
