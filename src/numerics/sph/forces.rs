@@ -167,10 +167,6 @@ pub fn evaluate(
     let n = st.len();
     let nf = st.n_fluid;
     let nfib = n - nf;
-    let x = &st.x;
-    let offset = c.bx.offset(t);
-    let support2 = c.kernel.support().powi(2);
-    let entries = |i: usize| list.start[i]..list.start[i + 1];
     s.a.resize(n, [0.0; 3]);
     s.ahat.resize(n, [0.0; 3]);
     s.rho.resize(n, 0.0);
@@ -181,18 +177,71 @@ pub fn evaluate(
     s.prev.resize(nfib, [0.0; 3]);
     s.next.resize(nfib, [0.0; 3]);
     s.newly_broken.clear();
-
+    let pass = Pass {
+        c,
+        st,
+        v,
+        list,
+        offset: c.bx.offset(t),
+        support2: c.kernel.support().powi(2),
+        nf,
+        n,
+    };
     let mut clock = std::time::Instant::now();
     let mut lap = |phase: usize, times: &mut [f64; 4]| {
         let now = std::time::Instant::now();
         times[phase] += (now - clock).as_secs_f64();
         clock = now;
     };
+    let mut geom = std::mem::take(&mut s.geom);
+    pair_geometry(&pass, &mut geom);
+    lap(0, &mut s.times);
+    let max_density_variation = fluid_state(&pass, &geom, s);
+    fiber_walls(&pass, &geom, s);
+    let max_link_strain = fiber_links_and_gradient(&pass, &geom, s);
+    lap(1, &mut s.times);
+    momentum(&pass, &geom, s);
+    lap(2, &mut s.times);
+    fiber_chains(&pass, s);
+    let (max_overlap, n_contacts) = contacts(&pass, &geom, s);
+    lap(3, &mut s.times);
+    s.geom = geom;
+    EvalStats {
+        max_density_variation,
+        max_link_strain,
+        max_overlap,
+        contacts: n_contacts / 2,
+    }
+}
+
+/// What every pass of an evaluation reads.
+#[derive(Clone, Copy)]
+struct Pass<'a> {
+    c: &'a Constants,
+    st: &'a State,
+    v: &'a [[f64; 3]],
+    list: &'a NeighbourList,
+    offset: f64,
+    support2: f64,
+    nf: usize,
+    n: usize,
+}
+
+/// The geometry of every neighbour-list entry, once per evaluation.
+fn pair_geometry(p: &Pass, geom: &mut Vec<Geom>) {
+    let Pass {
+        c,
+        st,
+        list,
+        offset,
+        support2,
+        ..
+    } = *p;
+    let x = &st.x;
     // 0. the geometry of every neighbour pair, once
     let eps = c.eps();
-    s.geom.resize(list.index.len(), Geom::default());
-    s.geom
-        .par_iter_mut()
+    geom.resize(list.index.len(), Geom::default());
+    geom.par_iter_mut()
         .zip(list.index.par_iter().zip(list.owner.par_iter()))
         .for_each(|(g, (&j, &i))| {
             let im = c.bx.image(&x[i as usize], &x[j as usize], offset);
@@ -212,17 +261,19 @@ pub fn evaluate(
                 jump: im.jump,
             };
         });
-    let geom = &s.geom;
-    let index = &list.index;
+}
 
-    lap(0, &mut s.times);
+/// Summation density of the fluid over fluid and fiber neighbours, the equation of
+/// state; returns the largest density deviation.
+fn fluid_state(p: &Pass, geom: &[Geom], s: &mut Scratch) -> f64 {
+    let Pass { c, list, nf, .. } = *p;
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
     // 1. fluid: summation density over fluid and fiber neighbours, equation of state
     let w0 = c.kernel.w(0.0);
     let fluid_volume: Vec<f64> = (0..nf)
         .into_par_iter()
         .map(|i| w0 + geom[entries(i)].iter().map(|g| g.w).sum::<f64>())
         .collect();
-    let dx3 = c.dx * c.dx * c.dx;
     for i in 0..nf {
         s.number_density[i] = fluid_volume[i];
         s.rho[i] = c.mass * fluid_volume[i];
@@ -232,7 +283,25 @@ pub fn evaluate(
         .iter()
         .map(|r| (r / c.rho0 - 1.0).abs())
         .fold(0.0, f64::max);
+    max_density_variation
+}
 
+/// The fibers as moving walls: the fluid's velocity and pressure extrapolated to them.
+fn fiber_walls(p: &Pass, geom: &[Geom], s: &mut Scratch) {
+    let Pass {
+        c,
+        st,
+        v,
+        list,
+        support2,
+        nf,
+        n,
+        ..
+    } = *p;
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
+    let index = &list.index;
+    let w0 = c.kernel.w(0.0);
+    let dx3 = c.dx * c.dx * c.dx;
     // 2. fibers as moving walls: the fluid's velocity and pressure extrapolated to them
     let (rho_f, p_f) = (&s.rho[..nf], &s.p[..nf]);
     let walls: Vec<([f64; 3], f64)> = (nf..n)
@@ -271,7 +340,26 @@ pub fn evaluate(
         s.rho[i] = c.rho0 * (p / c.p0 + 1.0);
         s.number_density[i] = 1.0 / dx3;
     }
+}
 
+/// The fibers' chain vectors and the velocity gradient at each fiber particle; returns
+/// the largest link strain.
+fn fiber_links_and_gradient(p: &Pass, geom: &[Geom], s: &mut Scratch) -> f64 {
+    let Pass {
+        c,
+        st,
+        v,
+        list,
+        offset,
+        support2,
+        nf,
+        n,
+        ..
+    } = *p;
+    let x = &st.x;
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
+    let index = &list.index;
+    let nfib = n - nf;
     // 3. fibers: chain vectors and the velocity gradient at each fiber particle
     let lf = st.fiber_particles;
     let mut max_link_strain: f64 = 0.0;
@@ -315,8 +403,23 @@ pub fn evaluate(
         }
         *g = l;
     });
+    max_link_strain
+}
 
-    lap(1, &mut s.times);
+/// The momentum equation: pressure, viscosity, no-slip at the fibers, artificial stress.
+fn momentum(p: &Pass, geom: &[Geom], s: &mut Scratch) {
+    let Pass {
+        c,
+        st,
+        v,
+        list,
+        support2,
+        nf,
+        n,
+        ..
+    } = *p;
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
+    let index = &list.index;
     // 4. momentum: pressure, viscosity, no-slip at the fibers, artificial stress
     let (rho, p, ug) = (&s.rho, &s.p, &s.wall_velocity);
     let vhat = &st.vhat;
@@ -377,8 +480,12 @@ pub fn evaluate(
             *ai = acc;
             *ahi = if fluid_i { acch } else { [0.0; 3] };
         });
+}
 
-    lap(2, &mut s.times);
+/// The chains' own forces, fiber by fiber (each writes only its own particles).
+fn fiber_chains(p: &Pass, s: &mut Scratch) {
+    let Pass { c, st, nf, .. } = *p;
+    let lf = st.fiber_particles;
     // 5. the chains' own forces, fiber by fiber (each writes only its own particles)
     let (prev, next, grad_v) = (&s.prev, &s.next, &s.grad_v);
     let broken: Vec<Vec<usize>> = s.a[nf..]
@@ -391,8 +498,18 @@ pub fn evaluate(
         })
         .collect();
     s.newly_broken = broken.concat();
+}
 
+/// Contacts between fiber particles; returns the largest overlap and the number of
+/// overlapping (ordered) pairs.
+fn contacts(p: &Pass, geom: &[Geom], s: &mut Scratch) -> (f64, usize) {
+    let Pass {
+        c, v, list, nf, n, ..
+    } = *p;
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
+    let index = &list.index;
     // 6. contacts between fiber particles
+    let (prev, next) = (&s.prev, &s.next);
     let contacts: Vec<([f64; 3], f64, usize)> = (nf..n)
         .into_par_iter()
         .map(|i| {
@@ -453,13 +570,7 @@ pub fn evaluate(
         max_overlap = max_overlap.max(ov);
         n_contacts += count;
     }
-    lap(3, &mut s.times);
-    EvalStats {
-        max_density_variation,
-        max_link_strain,
-        max_overlap,
-        contacts: n_contacts / 2,
-    }
+    (max_overlap, n_contacts)
 }
 
 /// Tension (a spring per link, `T = EA (l/l0 - 1)`), bending (a moment

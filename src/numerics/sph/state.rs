@@ -104,7 +104,8 @@ impl State {
                                 .iter()
                                 .any(|&(a, b)| taken[site(x, w(a), w(b))])
                         });
-                        let ends = taken[site(w(first - 1), j, k)] || taken[site(w(first + lf as i64), j, k)];
+                        let ends = taken[site(w(first - 1), j, k)]
+                            || taken[site(w(first + lf as i64), j, k)];
                         if beside || ends {
                             continue;
                         }
