@@ -2,8 +2,8 @@
 //! diagnostics than the paper's Matlab procedure.
 //!
 //! The submodules follow the steps of a fit: [`space`] (what is fitted, and how),
-//! [`objective`] (what is minimized), [`ga`], [`nm`] and [`lm`] (the optimizers),
-//! [`budget`] (how hard they try), [`driver`] (nested models, realizations, sensitivity),
+//! [`objective`] (what is minimized), [`ga`], [`nm`] and [`lm`] (the optimizers, each a
+//! [`Stage`] of the one interface in [`stage`]), [`budget`] (how hard they try), [`driver`] (nested models, realizations, sensitivity),
 //! [`result`] and [`record`] (what a fit produces and writes). Their public items are
 //! re-exported here, so `fit::X` names every one of them.
 //!
@@ -64,13 +64,15 @@ pub mod objective;
 pub mod record;
 pub mod result;
 pub mod space;
+pub mod stage;
 
 pub use budget::{Budget, BudgetSettings, Optimizer};
 pub use driver::{
     budget_settings, fit_ensemble, fit_target, fit_target_with, optimize, FitOptions,
 };
-pub use ga::{genetic_algorithm, Candidate};
-pub use nm::nelder_mead;
+pub use ga::{genetic_algorithm, GeneticAlgorithm};
+pub use lm::LevenbergMarquardt;
+pub use nm::{nelder_mead, NelderMead};
 pub use objective::{
     default_integrator, ga_integrator, mse6_of, reference_integrator, FitSetup, NoProgress,
     Objective, Outcome, Progress, Target, Violation, C_PSD_TOL, PENALTY, REPAIR_ITERATIONS,
@@ -81,6 +83,7 @@ pub use result::{
     UNDETERMINED_RISE, WEAK_RISE,
 };
 pub use space::{param_defs, spec_from_values, spec_values, ParamDef, Scale};
+pub use stage::{Candidate, Point, Stage, Start};
 
 /// Why a fit failed.
 #[derive(Debug, thiserror::Error)]

@@ -1,6 +1,12 @@
 //! The optimizer pair of a fit ([`Optimizer`]) and its effort ([`Budget`]), resolved into
-//! the population, generation and iteration counts of one model's fit ([`BudgetSettings`]).
+//! the population, generation and iteration counts of one model's fit ([`BudgetSettings`]),
+//! and from those the optimizer stages ([`BudgetSettings::global_stage`],
+//! [`BudgetSettings::local_stage`], [`BudgetSettings::realization_stages`]).
 
+use crate::numerics::fit::ga::GeneticAlgorithm;
+use crate::numerics::fit::lm::LevenbergMarquardt;
+use crate::numerics::fit::nm::NelderMead;
+use crate::numerics::fit::stage::Stage;
 use crate::numerics::model::ModelKind;
 use std::fmt;
 use std::str::FromStr;
@@ -213,6 +219,72 @@ pub struct BudgetSettings {
     pub lm_max_iters: usize,
     /// `ga-lm`: iterations of each per-realization fit.
     pub realization_lm_iters: usize,
+}
+
+/// Initial simplex edge (unit cube) of Nelder-Mead from the GA's points, and from the
+/// ensemble optimum in a per-realization fit (already close).
+const NM_STEP: f64 = 0.05;
+const REALIZATION_NM_STEP: f64 = 0.02;
+
+impl BudgetSettings {
+    /// The global stage: the genetic algorithm, its random stream seeded with `seed`.
+    pub fn global_stage(&self, seed: u64) -> GeneticAlgorithm {
+        GeneticAlgorithm {
+            population: self.population,
+            generations: self.generations,
+            seed,
+        }
+    }
+
+    /// How many distinct GA points the local stage starts from (besides the seeds).
+    pub fn local_starts(&self) -> usize {
+        match self.optimizer {
+            Optimizer::GaNm => self.nm_starts,
+            Optimizer::GaLm => self.lm_starts,
+        }
+        .max(1)
+    }
+
+    /// The local stage of the optimizer.
+    pub fn local_stage(&self) -> Box<dyn Stage> {
+        match self.optimizer {
+            Optimizer::GaNm => Box::new(NelderMead {
+                step: NM_STEP,
+                max_iters: self.nm_max_iters,
+                restarts: self.nm_restarts,
+                refine: self.nm_starts,
+            }),
+            Optimizer::GaLm => Box::new(LevenbergMarquardt {
+                max_iters: self.lm_max_iters,
+            }),
+        }
+    }
+
+    /// The stages of a per-realization fit, from the ensemble optimum: the half-size GA
+    /// when the budget runs one (its random stream seeded with `seed`), then the local
+    /// stage.
+    pub fn realization_stages(&self, seed: u64) -> Vec<Box<dyn Stage>> {
+        let mut stages: Vec<Box<dyn Stage>> = Vec::new();
+        if self.realization_ga {
+            stages.push(Box::new(GeneticAlgorithm {
+                population: self.population / 2,
+                generations: self.generations / 2,
+                seed,
+            }));
+        }
+        stages.push(match self.optimizer {
+            Optimizer::GaNm => Box::new(NelderMead {
+                step: REALIZATION_NM_STEP,
+                max_iters: self.realization_nm_iters,
+                restarts: 0,
+                refine: 1,
+            }),
+            Optimizer::GaLm => Box::new(LevenbergMarquardt {
+                max_iters: self.realization_lm_iters,
+            }),
+        });
+        stages
+    }
 }
 
 #[cfg(test)]

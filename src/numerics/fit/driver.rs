@@ -4,9 +4,6 @@
 //! ([`fit_ensemble`]).
 
 use crate::numerics::fit::budget::{Budget, BudgetSettings, Optimizer};
-use crate::numerics::fit::ga::{evaluate_all, genetic_algorithm, sort_candidates, Candidate};
-use crate::numerics::fit::lm;
-use crate::numerics::fit::nm::nelder_mead;
 use crate::numerics::fit::objective::{
     ga_integrator, reference_integrator, FitSetup, Objective, Outcome, Progress, Target, PENALTY,
 };
@@ -14,11 +11,11 @@ use crate::numerics::fit::result::{
     FitResult, ModelFit, ParamReport, Probe, RealizationFit, Sensitivity, SENSITIVITY_STEP,
 };
 use crate::numerics::fit::space::{param_defs, spec_values};
+use crate::numerics::fit::stage::Candidate;
+use crate::numerics::fit::stage::{Stage, Start};
 use crate::numerics::fit::FitError;
 use crate::numerics::micro::Ensemble;
 use crate::numerics::model::{ModelKind, ModelSpec};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -30,8 +27,10 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// The fit of one objective with `settings.optimizer`. `seeds` are physical parameter
-/// vectors. The result is never worse (in the objective's cost) than the best seed.
+/// The fit of one objective with `settings.optimizer`: the global stage (the GA, at the
+/// looser [`ga_integrator`], from the seeds), then the local stage from the best distinct
+/// GA points and the seeds. `seeds` are physical parameter vectors. The result is never
+/// worse (in the objective's cost) than the best seed.
 pub fn optimize(
     obj: &Objective<'_>,
     seeds: &[Vec<f64>],
@@ -39,155 +38,50 @@ pub fn optimize(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Candidate, FitError> {
-    match settings.optimizer {
-        Optimizer::GaNm => optimize_ga_nm(obj, seeds, settings, seed, progress),
-        Optimizer::GaLm => optimize_ga_lm(obj, seeds, settings, seed, progress),
-    }
-}
-
-/// The GA of either optimizer, at the looser [`ga_integrator`]; the final population,
-/// best first.
-fn global_stage(
-    obj: &Objective<'_>,
-    zseeds: &[Vec<f64>],
-    settings: &BudgetSettings,
-    rng: &mut ChaCha8Rng,
-    progress: &dyn Progress,
-) -> Vec<Candidate> {
-    progress.stage(
-        "GA",
-        (settings.population * (settings.generations + 1)) as u64,
-    );
+    let seeds: Vec<Start> = seeds.iter().map(|x| Start::physical(x.clone())).collect();
     let ga_setup = FitSetup {
         integrator: ga_integrator(&obj.setup.integrator),
         ..*obj.setup
     };
     let ga_obj = obj.with_setup(&ga_setup);
-    genetic_algorithm(
-        &ga_obj,
-        zseeds,
-        settings.population,
-        settings.generations,
-        rng,
-    )
-}
-
-/// GA + Levenberg-Marquardt: LM runs (in parallel) from the best distinct GA points and
-/// from every seed, so the result is never worse than a seed.
-fn optimize_ga_lm(
-    obj: &Objective<'_>,
-    seeds: &[Vec<f64>],
-    settings: &BudgetSettings,
-    seed: u64,
-    progress: &dyn Progress,
-) -> Result<Candidate, FitError> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let zseeds: Vec<Vec<f64>> = seeds.iter().map(|x| obj.encode(x)).collect();
-    let pop = global_stage(obj, &zseeds, settings, &mut rng, progress);
-    let mut picked: Vec<Vec<f64>> = Vec::new();
+    let pop = run_stage(&settings.global_stage(seed), &ga_obj, &seeds, progress)?;
+    // The GA's best distinct points (their costs are the looser integrator's, so the
+    // local stage re-evaluates them), then the seeds.
+    let mut picked: Vec<&[f64]> = Vec::new();
     for c in &pop {
-        if picked.len() >= settings.lm_starts.max(1) {
+        if picked.len() >= settings.local_starts() {
             break;
         }
         if c.cost < PENALTY && picked.iter().all(|z| distance(z, &c.z) > 0.05) {
-            picked.push(c.z.clone());
+            picked.push(&c.z);
         }
     }
-    let mut starts: Vec<Vec<f64>> = picked.iter().map(|z| obj.decode(z)).collect();
-    for x in seeds {
-        if !starts.iter().any(|s| s == x) {
-            starts.push(x.clone());
-        }
-    }
-    let d = obj.dim() as u64;
-    progress.stage(
-        "Levenberg-Marquardt",
-        starts.len() as u64 * settings.lm_max_iters as u64 * (d + 2),
-    );
-    let mut all: Vec<Candidate> = starts
-        .par_iter()
-        .filter_map(|x| lm::levenberg_marquardt(obj, x, settings.lm_max_iters))
-        .map(|r| r.best)
+    let starts: Vec<Start> = picked
+        .into_iter()
+        .map(|z| Start::cube(z.to_vec()))
+        .chain(seeds)
         .collect();
-    sort_candidates(&mut all);
-    match all.into_iter().next() {
-        Some(c) => Ok(c),
-        None => {
-            let reason = match pop.first() {
-                Some(c) => match obj.resolve_z(&c.z).1 {
-                    Outcome::Invalid { reason, .. } => reason,
-                    Outcome::Valid { .. } => "unknown".into(),
-                },
-                None => "empty population".into(),
-            };
-            Err(FitError::NoValid(reason))
-        }
-    }
-}
-
-/// GA + Nelder-Mead on one objective (the paper's method). `seeds` are physical
-/// parameter vectors. The result is never worse (in the objective's cost) than the best
-/// seed.
-fn optimize_ga_nm(
-    obj: &Objective<'_>,
-    seeds: &[Vec<f64>],
-    settings: &BudgetSettings,
-    seed: u64,
-    progress: &dyn Progress,
-) -> Result<Candidate, FitError> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let zseeds: Vec<Vec<f64>> = seeds.iter().map(|x| obj.encode(x)).collect();
-    let d = obj.dim() as u64;
-    let pop = global_stage(obj, &zseeds, settings, &mut rng, progress);
-    // Nelder-Mead from the best distinct points, costs re-evaluated with the objective's
-    // integrator.
-    let mut picked: Vec<Vec<f64>> = Vec::new();
-    for c in &pop {
-        if picked.len() >= settings.nm_starts.max(1) {
-            break;
-        }
-        if c.cost < PENALTY && picked.iter().all(|z| distance(z, &c.z) > 0.05) {
-            picked.push(c.z.clone());
-        }
-    }
-    // The seeds too, so that the result is never worse than them.
-    for z in &zseeds {
-        if z.iter().all(|v| (0.0..=1.0).contains(v)) && picked.iter().all(|p| p != z) {
-            picked.push(z.clone());
-        }
-    }
-    let mut starts = evaluate_all(obj, picked);
-    starts.retain(|c| c.cost < PENALTY);
-    sort_candidates(&mut starts);
-    // Refine the GA's best distinct points; a seed that is not among them is kept as it is.
-    let n_refine = settings.nm_starts.max(1).min(starts.len());
-    let kept: Vec<Candidate> = starts.split_off(n_refine);
-    if starts.is_empty() {
-        let reason = match pop.first() {
+    let found = run_stage(settings.local_stage().as_ref(), obj, &starts, progress)?;
+    found.into_iter().next().ok_or_else(|| {
+        FitError::NoValid(match pop.first() {
             Some(c) => match obj.resolve_z(&c.z).1 {
                 Outcome::Invalid { reason, .. } => reason,
                 Outcome::Valid { .. } => "unknown".into(),
             },
             None => "empty population".into(),
-        };
-        return Err(FitError::NoValid(reason));
-    }
-    progress.stage(
-        "Nelder-Mead",
-        starts.len() as u64
-            * (settings.nm_max_iters * 3 / 2 + d + 1)
-            * (settings.nm_restarts as u64 + 1),
-    );
-    let refined = starts
-        .par_iter()
-        .map(|s| nelder_mead(obj, s, 0.05, settings.nm_max_iters, settings.nm_restarts))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut all: Vec<Candidate> = refined;
-    all.extend(kept);
-    sort_candidates(&mut all);
-    all.into_iter()
-        .next()
-        .ok_or_else(|| FitError::NoValid("no candidate".into()))
+        })
+    })
+}
+
+/// Announces `stage` to `progress` and runs it.
+fn run_stage(
+    stage: &dyn Stage,
+    obj: &Objective<'_>,
+    starts: &[Start],
+    progress: &dyn Progress,
+) -> Result<Vec<Candidate>, FitError> {
+    progress.stage(stage.name(), stage.planned(obj.dim(), starts.len()));
+    stage.run(obj, starts)
 }
 
 /// How to fit.
@@ -421,10 +315,13 @@ fn fit_realizations(
         .map(Target::from_series)
         .collect::<Result<Vec<_>, _>>()?;
     let z_best = obj.encode(x);
-    let planned = match settings.optimizer {
-        Optimizer::GaNm => settings.realization_nm_iters * 2,
-        Optimizer::GaLm => settings.realization_lm_iters as u64 * (obj.dim() as u64 + 2),
-    };
+    let d = obj.dim();
+    // (The seed does not change the plan.)
+    let planned: u64 = settings
+        .realization_stages(0)
+        .iter()
+        .map(|s| s.planned(d, 1))
+        .sum();
     progress.stage("realizations", targets.len() as u64 * planned);
     let results = targets
         .par_iter()
@@ -452,37 +349,24 @@ fn fit_realization(
         z: z_best.to_vec(),
         cost: start_cost,
     };
-    if settings.realization_ga {
-        let mut rng = ChaCha8Rng::seed_from_u64(opts.seed.wrapping_add(7919 * (index as u64 + 1)));
-        let pop = genetic_algorithm(
-            &o,
-            std::slice::from_ref(&start.z),
-            settings.population / 2,
-            settings.generations / 2,
-            &mut rng,
-        );
-        if let Some(c) = pop.first() {
+    let seed = opts.seed.wrapping_add(7919 * (index as u64 + 1));
+    for stage in settings.realization_stages(seed) {
+        if let Some(c) = stage
+            .run(&o, &[Start::candidate(&start)])?
+            .into_iter()
+            .next()
+        {
             if c.cost < start.cost {
-                start = c.clone();
+                start = c;
             }
         }
     }
-    let r = match settings.optimizer {
-        Optimizer::GaNm => nelder_mead(&o, &start, 0.02, settings.realization_nm_iters, 0)?,
-        Optimizer::GaLm => {
-            let x0 = o.decode(&start.z);
-            match lm::levenberg_marquardt(&o, &x0, settings.realization_lm_iters) {
-                Some(r) if r.best.cost < start.cost => r.best,
-                _ => start.clone(),
-            }
-        }
-    };
-    let spec = o.resolve_z(&r.z).0;
+    let spec = o.resolve_z(&start.z).0;
     Ok((
         RealizationFit {
             path: target.label.clone().into(),
             spec,
-            mse6: r.cost,
+            mse6: start.cost,
             mse6_ensemble_params: start_cost,
         },
         o.evaluations(),

@@ -3,16 +3,12 @@
 //! population evaluated in parallel with rayon, all random draws from one ChaCha8 stream.
 
 use crate::numerics::fit::objective::Objective;
-use rand::Rng;
+use crate::numerics::fit::stage::Candidate;
+use crate::numerics::fit::stage::{Stage, Start};
+use crate::numerics::fit::FitError;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-
-/// A point in the unit cube and its cost.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Candidate {
-    pub z: Vec<f64>,
-    pub cost: f64,
-}
 
 pub(super) fn sort_candidates(v: &mut [Candidate]) {
     v.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -138,4 +134,36 @@ pub fn genetic_algorithm(
         pop = next;
     }
     pop
+}
+
+/// The genetic algorithm as a [`Stage`]: the starts (their costs unused: the GA evaluates
+/// its whole population) join the initial population; the random stream is seeded with
+/// `seed`. Returns the final population.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeneticAlgorithm {
+    pub population: usize,
+    pub generations: usize,
+    pub seed: u64,
+}
+
+impl Stage for GeneticAlgorithm {
+    fn name(&self) -> &'static str {
+        "GA"
+    }
+
+    fn planned(&self, _dim: usize, _starts: usize) -> u64 {
+        (self.population * (self.generations + 1)) as u64
+    }
+
+    fn run(&self, obj: &Objective<'_>, starts: &[Start]) -> Result<Vec<Candidate>, FitError> {
+        let seeds: Vec<Vec<f64>> = starts.iter().map(|s| s.point.z(obj)).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        Ok(genetic_algorithm(
+            obj,
+            &seeds,
+            self.population,
+            self.generations,
+            &mut rng,
+        ))
+    }
 }

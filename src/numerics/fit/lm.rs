@@ -19,7 +19,9 @@
 //! ([`Objective::evaluate_repaired`]) and the iterate moves to the repaired point, so the
 //! active constraint `lambda_min(C) = 0` is followed, not fought.
 
-use crate::numerics::fit::{Candidate, Objective, Outcome};
+use crate::numerics::fit::ga::sort_candidates;
+use crate::numerics::fit::stage::{Stage, Start};
+use crate::numerics::fit::{Candidate, FitError, Objective, Outcome};
 use rayon::prelude::*;
 
 /// Relative forward-difference step of the Jacobian, in units of the parameter's scale.
@@ -297,4 +299,40 @@ fn run(obj: &Objective<'_>, x0: &[f64], max_iters: usize, on_boundary: bool) -> 
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Levenberg-Marquardt as a [`Stage`]: [`levenberg_marquardt`] (at most `max_iters`
+/// iterations) from every start, in parallel, each start taken once in physical
+/// coordinates (its cost unused: the run evaluates its start). Starts that are not valid
+/// give nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LevenbergMarquardt {
+    pub max_iters: usize,
+}
+
+impl Stage for LevenbergMarquardt {
+    fn name(&self) -> &'static str {
+        "Levenberg-Marquardt"
+    }
+
+    fn planned(&self, dim: usize, starts: usize) -> u64 {
+        starts as u64 * self.max_iters as u64 * (dim as u64 + 2)
+    }
+
+    fn run(&self, obj: &Objective<'_>, starts: &[Start]) -> Result<Vec<Candidate>, FitError> {
+        let mut xs: Vec<Vec<f64>> = Vec::new();
+        for s in starts {
+            let x = s.point.x(obj);
+            if !xs.contains(&x) {
+                xs.push(x);
+            }
+        }
+        let mut all: Vec<Candidate> = xs
+            .par_iter()
+            .filter_map(|x| levenberg_marquardt(obj, x, self.max_iters))
+            .map(|r| r.best)
+            .collect();
+        sort_candidates(&mut all);
+        Ok(all)
+    }
 }

@@ -1,11 +1,12 @@
 //! The local stage of `--optimizer ga-nm` (the paper's method): Nelder-Mead (argmin) in
 //! the unit cube, with restarts from a smaller simplex.
 
-use crate::numerics::fit::ga::Candidate;
-use crate::numerics::fit::objective::Objective;
+use crate::numerics::fit::ga::{evaluate_all, sort_candidates};
+use crate::numerics::fit::objective::{Objective, PENALTY};
+use crate::numerics::fit::stage::{Candidate, Stage, Start};
 use crate::numerics::fit::FitError;
 use argmin::core::{CostFunction, Executor, State};
-use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
 
 struct NmCost<'o, 'a> {
     obj: &'o Objective<'a>,
@@ -40,7 +41,7 @@ pub fn nelder_mead(
             simplex.push(v);
         }
         let tol = (best.cost.abs() * 1e-8).max(1e-18);
-        let solver = NelderMead::new(simplex)
+        let solver = argmin::solver::neldermead::NelderMead::new(simplex)
             .with_sd_tolerance(tol)
             .map_err(|e| FitError::Optimizer(e.to_string()))?;
         let res = Executor::new(NmCost { obj }, solver)
@@ -60,4 +61,67 @@ pub fn nelder_mead(
         h *= 0.25;
     }
     Ok(best)
+}
+
+/// Nelder-Mead as a [`Stage`]: [`nelder_mead`] (initial simplex edge `step`, `max_iters`,
+/// `restarts`) from the best `refine` starts, in parallel.
+///
+/// A start given with its cost is refined as it is. The others are taken once each and
+/// only inside the unit cube, evaluated (in parallel), and dropped when invalid; those
+/// beyond the best `refine` are returned unrefined, so the result is never worse than
+/// any start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NelderMead {
+    pub step: f64,
+    pub max_iters: u64,
+    pub restarts: usize,
+    pub refine: usize,
+}
+
+impl Stage for NelderMead {
+    fn name(&self) -> &'static str {
+        "Nelder-Mead"
+    }
+
+    fn planned(&self, dim: usize, starts: usize) -> u64 {
+        starts.min(self.refine.max(1)) as u64
+            * (self.max_iters * 3 / 2 + dim as u64 + 1)
+            * (self.restarts as u64 + 1)
+    }
+
+    fn run(&self, obj: &Objective<'_>, starts: &[Start]) -> Result<Vec<Candidate>, FitError> {
+        // (z, known cost) in the order given.
+        let mut points: Vec<(Vec<f64>, Option<f64>)> = Vec::new();
+        for s in starts {
+            let z = s.point.z(obj);
+            let fresh = points.iter().all(|(p, _)| *p != z);
+            if s.cost.is_some() || (fresh && z.iter().all(|v| (0.0..=1.0).contains(v))) {
+                points.push((z, s.cost));
+            }
+        }
+        let unknown: Vec<Vec<f64>> = points
+            .iter()
+            .filter(|(_, c)| c.is_none())
+            .map(|(z, _)| z.clone())
+            .collect();
+        let mut evaluated = evaluate_all(obj, unknown).into_iter();
+        // In the order given: known costs as they are, evaluated ones when valid.
+        let mut candidates: Vec<Candidate> = points
+            .into_iter()
+            .filter_map(|(z, cost)| match cost {
+                Some(cost) => Some(Candidate { z, cost }),
+                None => evaluated.next().filter(|c| c.cost < PENALTY),
+            })
+            .collect();
+        sort_candidates(&mut candidates);
+        let n_refine = self.refine.max(1).min(candidates.len());
+        let kept = candidates.split_off(n_refine);
+        let mut all = candidates
+            .par_iter()
+            .map(|s| nelder_mead(obj, s, self.step, self.max_iters, self.restarts))
+            .collect::<Result<Vec<_>, _>>()?;
+        all.extend(kept);
+        sort_candidates(&mut all);
+        Ok(all)
+    }
 }
