@@ -14,7 +14,11 @@
 //!   the constant `nu`: the same U as the constant mode (to 1e-12).
 //!
 //! The cases are tiny (8 or 32 cells) and are written by the tests into temporary
-//! folders. Finding OpenFOAM and the plugin as `tests/plugin_rates.rs`: with `CI=true` (or
+//! folders. The plugin's dictionaries are the contract types of `foamfit::openfoam::plugin`
+//! (`ThermosetEnergy`, `CastroMacoskoDict`, `AnisotropicViscosity`), as the case writers
+//! use them; where a test exercises a mode of the plugin that those writers do not write
+//! (the constant `nu` of thermosetEnergy, castroMacosko's `rho` from the phase), the
+//! deviation is made on the typed dictionary, in one visible step. Finding OpenFOAM and the plugin as `tests/plugin_rates.rs`: with `CI=true` (or
 //! `1`/`yes`) the plugin must be built (`scripts/build-plugin.sh` before `cargo test`) and
 //! a missing OpenFOAM fails the tests; locally `scripts/build-plugin.sh` is run first (an
 //! incremental no-op when nothing changed) and without OpenFOAM the tests are skipped with
@@ -23,10 +27,13 @@
 
 mod common;
 
-use common::{openfoam_ready, plugin_dir};
+use common::{openfoam_ready, plugin_library};
 use foamfit::numerics::material::ViscosityForm;
 use foamfit::numerics::thermoset::{CastroMacosko, KamalSourour};
-use foamfit::openfoam::format::dict::{Dict, FoamFileWriter};
+use foamfit::openfoam::format::dict::{Dict, FoamFileWriter, Value};
+use foamfit::openfoam::plugin::{
+    AnisotropicViscosity, CastroMacoskoDict, MatrixViscosity, PhaseThermal, ThermosetEnergy,
+};
 use foamfit::openfoam::run::{openfoam_command, solver_executable};
 use foamfit::openfoam::{read_scalar_field, read_tensor_field, read_vector_field};
 use std::fs;
@@ -35,12 +42,17 @@ use std::path::Path;
 // ---------------------------------------------------------------------------------------
 // Case writing and running
 
-/// Writes `body` (dictionary text) as the OpenFOAM file `rel` of `dir`, with the header
-/// and layout of foamfit's own writer (`FoamFileWriter`, as the case writers use it).
+/// Writes `body` (dictionary text) as the OpenFOAM file `rel` of `dir` ([`write_dict`]).
 fn write(dir: &Path, rel: &str, class: &str, body: &str) {
+    write_dict(dir, rel, class, Dict::new().raw(body.trim_end()));
+}
+
+/// Writes `body` as the OpenFOAM file `rel` of `dir`, with the header and layout of
+/// foamfit's own writer (`FoamFileWriter`, as the case writers use it).
+fn write_dict(dir: &Path, rel: &str, class: &str, body: Dict) {
     let rel = Path::new(rel);
     let object = rel.file_name().unwrap().to_str().unwrap();
-    let mut file = FoamFileWriter::new(class, object).body(Dict::new().raw(body.trim_end()));
+    let mut file = FoamFileWriter::new(class, object).body(body);
     if let Some(location) = rel
         .parent()
         .and_then(Path::to_str)
@@ -53,20 +65,23 @@ fn write(dir: &Path, rel: &str, class: &str, body: &str) {
     file.write(&path).unwrap();
 }
 
-/// A volScalarField file with the given cell values (or one uniform value) and the
-/// boundary block `boundary`.
-fn scalar_field(dims: &str, values: &[f64], boundary: &str) -> String {
+/// A field file's body: `dimensions`, `internalField` and the boundary block `boundary`
+/// (text).
+fn field(dims: &str, internal: Value, boundary: &str) -> Dict {
+    Dict::new()
+        .entry("dimensions", Value::Raw(dims.into()))
+        .entry("internalField", internal)
+        .sub("boundaryField", Dict::new().raw(boundary))
+}
+
+/// A volScalarField's body with the given cell values (or one uniform value).
+fn scalar_field(dims: &str, values: &[f64], boundary: &str) -> Dict {
     let internal = if values.len() == 1 {
-        format!("uniform {:?}", values[0])
+        Value::uniform(values)
     } else {
-        let v: Vec<String> = values.iter().map(|x| format!("{x:?}")).collect();
-        format!(
-            "nonuniform List<scalar> {}\n(\n{}\n)",
-            values.len(),
-            v.join("\n")
-        )
+        Value::nonuniform_scalar(values)
     };
-    format!("dimensions {dims};\ninternalField {internal};\nboundaryField\n{{\n{boundary}\n}}\n")
+    field(dims, internal, boundary)
 }
 
 /// Runs an OpenFOAM application in `dir`; panics with the log's tail when it fails or
@@ -100,18 +115,12 @@ fn run(dir: &Path, app: &str, args: &[&str]) -> String {
 /// written to `log.<app>`).
 fn launch(dir: &Path, app: &str, args: &[&str], envs: &[(&str, &str)]) -> (bool, String) {
     // The solver foamfit itself would start (the rebuilt interFoam, see
-    // `solver_executable`), in `foamfit run`'s environment, with the plugin on the path.
+    // `solver_executable`), in `foamfit run`'s environment.
     let exe = solver_executable(app).unwrap_or_else(|e| panic!("{e}"));
-    let mut ld = plugin_dir().join("lib").into_os_string();
-    if let Some(old) = std::env::var_os("LD_LIBRARY_PATH") {
-        ld.push(":");
-        ld.push(old);
-    }
     let out = openfoam_command(&exe)
         .args(args)
         .current_dir(dir)
         .env("PWD", dir)
-        .env("LD_LIBRARY_PATH", ld)
         .envs(envs.iter().copied())
         .output()
         .unwrap_or_else(|e| panic!("cannot run {exe}: {e}"));
@@ -124,10 +133,67 @@ fn launch(dir: &Path, app: &str, args: &[&str], envs: &[(&str, &str)]) -> (bool,
     (out.status.success(), log)
 }
 
-const CONTROL_HEAD: &str = "libs (\"libfoamfitFiber.so\");\nstartFrom startTime;\n\
-    startTime 0;\nstopAt endTime;\nwriteFormat ascii;\nwritePrecision 17;\n\
-    writeCompression off;\ntimeFormat general;\ntimePrecision 8;\n\
-    runTimeModifiable false;\n";
+/// The plugin library as foamfit finds it, as `libs` names it (absolute).
+fn lib() -> String {
+    plugin_library().display().to_string()
+}
+
+/// The controlDict of `app`: the plugin loaded, the run from 0 to `end` in steps of
+/// `dt`, written as `write` says (e.g. `writeControl runTime; writeInterval 2;`), with
+/// the function objects `functions`.
+fn control_dict(app: &str, end: f64, dt: f64, write: &str, functions: Dict) -> Dict {
+    Dict::new()
+        .raw(format!(
+            "application {app};\nlibs (\"{}\");\nstartFrom startTime;\nstartTime 0;\n\
+             stopAt endTime;\nwriteFormat ascii;\nwritePrecision 17;\nwriteCompression off;\n\
+             timeFormat general;\ntimePrecision 8;\nrunTimeModifiable false;\n\
+             endTime {end:?};\ndeltaT {dt:?};\n{write}",
+            lib()
+        ))
+        .sub("functions", functions)
+}
+
+/// The `thermosetEnergy` function object `energy` under the name `thermoset`.
+fn thermoset(energy: Dict) -> Dict {
+    Dict::new().sub("thermoset", energy)
+}
+
+/// `energy` with the plugin's constant matrix viscosity `nu` instead of the field
+/// `nuMatrix` (a mode of the plugin foamfit's writers do not use).
+fn constant_nu(energy: &ThermosetEnergy, nu: f64) -> Dict {
+    energy
+        .to_dict()
+        .before("nuMatrix", Dict::new().entry("nu", nu))
+        .without("nuMatrix")
+}
+
+/// `constant/fvOptions` with the anisotropicViscosity option `option`.
+fn fv_options(dir: &Path, option: &AnisotropicViscosity) {
+    write_dict(
+        dir,
+        "constant/fvOptions",
+        "dictionary",
+        Dict::new().sub("fiberViscosity", option.to_dict()),
+    );
+}
+
+/// The fiber suspension of the anisotropicViscosity tests (phi 0.1, r = 22.16) with the
+/// matrix viscosity `matrix`.
+fn suspension(
+    matrix: MatrixViscosity,
+    form: ViscosityForm,
+    phase: Option<&str>,
+) -> AnisotropicViscosity {
+    AnisotropicViscosity {
+        fields: vec!["U".into()],
+        a: "A".into(),
+        volume_fraction: 0.1,
+        aspect_ratio: 22.16,
+        phase: phase.map(str::to_string),
+        matrix,
+        viscosity_form: form,
+    }
+}
 
 fn turbulence_laminar(dir: &Path) {
     write(
@@ -167,12 +233,33 @@ const T0: f64 = 450.0;
 const T_END: f64 = 20.0;
 const WRITE_EVERY: f64 = 2.0;
 
-fn kamal_dict(k: &KamalSourour) -> String {
-    format!(
-        "kamalSourour {{ A1 {:?}; E1 {:?}; A2 {:?}; E2 {:?}; m {:?}; n {:?}; \
-         heatOfReaction {:?}; }}",
-        k.a1, k.e1, k.a2, k.e2, k.m, k.n, k.heat_of_reaction
-    )
+/// No cure (the kinetics switched off).
+const NO_CURE: KamalSourour = KamalSourour {
+    a1: 0.0,
+    e1: 0.0,
+    a2: 0.0,
+    e2: 0.0,
+    m: 1.0,
+    n: 1.0,
+    heat_of_reaction: 0.0,
+};
+
+/// The thermosetEnergy of the tests in a single-phase case: the melt (`lambda`), the
+/// kinetics `cure`, viscous heating, no implicit factor of its own.
+fn melt_energy(lambda: f64, cure: KamalSourour) -> ThermosetEnergy {
+    ThermosetEnergy {
+        libs: vec![lib()],
+        phase: None,
+        implicit_factor: None,
+        viscous_heating: true,
+        melt: PhaseThermal {
+            rho: RHO_MELT,
+            cp: CP_MELT,
+            lambda,
+        },
+        air: None,
+        cure,
+    }
 }
 
 /// The adiabatic ODE right-hand side `(dc/dt, dT/dt)` for the melt fraction `alpha`:
@@ -246,16 +333,28 @@ fn box_mesh(dir: &Path, n: usize) {
     );
 }
 
-fn box_common(dir: &Path, app: &str, dt: f64, thermoset: &str, extra_div: &str) {
-    write(
+/// The box's controlDict (run to `end`, written every `every` s, with `energy`), schemes
+/// (`extra_div` added), laminar, and 0/T, 0/cure, 0/U at rest.
+fn box_common(
+    dir: &Path,
+    app: &str,
+    (dt, end, every): (f64, f64, f64),
+    energy: Dict,
+    extra_div: &str,
+) {
+    write_dict(
         dir,
         "system/controlDict",
         "dictionary",
-        &format!(
-            "application {app};\n{CONTROL_HEAD}endTime {T_END:?};\ndeltaT {dt:?};\n\
-             adjustTimeStep no;\nmaxCo 1;\nmaxAlphaCo 1;\nmaxDeltaT 1;\n\
-             writeControl runTime;\nwriteInterval {WRITE_EVERY:?};\npurgeWrite 0;\n\
-             functions\n{{\n{thermoset}\n}}\n"
+        control_dict(
+            app,
+            end,
+            dt,
+            &format!(
+                "adjustTimeStep no;\nmaxCo 1;\nmaxAlphaCo 1;\nmaxDeltaT 1;\n\
+                 writeControl runTime;\nwriteInterval {every:?};\npurgeWrite 0;\n"
+            ),
+            thermoset(energy),
         ),
     );
     write(
@@ -271,17 +370,17 @@ fn box_common(dir: &Path, app: &str, dt: f64, thermoset: &str, extra_div: &str) 
     );
     turbulence_laminar(dir);
     let zg = "    walls { type zeroGradient; }";
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field("[0 0 0 1 0 0 0]", &[T0], zg),
+        scalar_field("[0 0 0 1 0 0 0]", &[T0], zg),
     );
-    write(
+    write_dict(
         dir,
         "0/cure",
         "volScalarField",
-        &scalar_field("[0 0 0 0 0 0 0]", &[0.0], zg),
+        scalar_field("[0 0 0 0 0 0 0]", &[0.0], zg),
     );
     write(
         dir,
@@ -292,27 +391,32 @@ fn box_common(dir: &Path, app: &str, dt: f64, thermoset: &str, extra_div: &str) 
     );
 }
 
+/// The run of the box tests with step `dt`: to `T_END`, written every `WRITE_EVERY`.
+fn box_times(dt: f64) -> (f64, f64, f64) {
+    (dt, T_END, WRITE_EVERY)
+}
+
+/// The thermosetEnergy of the pimpleFoam box: the melt conducts, `box_kinetics`.
+fn pimple_box_energy() -> ThermosetEnergy {
+    melt_energy(0.5, box_kinetics())
+}
+
 /// pimpleFoam box at rest; returns the log.
 fn run_pimple_box(dir: &Path, dt: f64) -> String {
-    setup_pimple_box(dir, dt);
+    setup_pimple_box(dir, dt, &pimple_box_energy());
     run(dir, "blockMesh", &[]);
     run(dir, "pimpleFoam", &[])
 }
 
-/// Writes the pimpleFoam box at rest.
-fn setup_pimple_box(dir: &Path, dt: f64) {
+/// Writes the pimpleFoam box at rest with `energy` (and the constant matrix viscosity
+/// 1e-3 m2/s).
+fn setup_pimple_box(dir: &Path, dt: f64, energy: &ThermosetEnergy) {
     box_mesh(dir, 2);
-    let thermoset = format!(
-        "    thermoset\n    {{\n        type thermosetEnergy;\n        libs (\"libfoamfitFiber.so\");\n\
-         T T; cure cure; phi phi; U U; nu 1e-3; viscousHeating yes;\n\
-         melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda 0.5; }}\n{}\n    }}",
-        kamal_dict(&box_kinetics())
-    );
     box_common(
         dir,
         "pimpleFoam",
-        dt,
-        &thermoset,
+        box_times(dt),
+        constant_nu(energy, 1e-3),
         "div(phi,U) Gauss linear; div((nuEff*dev2(T(grad(U))))) Gauss linear;",
     );
     write(
@@ -331,11 +435,11 @@ fn setup_pimple_box(dir: &Path, dt: f64) {
         "dictionary",
         "transportModel Newtonian;\nnu 1e-3;\n",
     );
-    write(
+    write_dict(
         dir,
         "0/p",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 2 -2 0 0 0 0]",
             &[0.0],
             "    walls { type zeroGradient; }",
@@ -462,24 +566,37 @@ fn adiabatic_box_follows_the_cure_ode() {
 /// Melt fractions of the 8 cells of the interFoam box.
 const BOX_ALPHA: [f64; 8] = [1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.25, 0.0];
 
-/// Writes the interFoam box at rest with the melt fractions `BOX_ALPHA`: `melt` is the
-/// melt's transport model entries, `viscosity` the thermosetEnergy's matrix viscosity
-/// entries.
-fn setup_vof_box(dir: &Path, dt: f64, melt: &str, viscosity: &str) {
+/// The thermosetEnergy of the interFoam box: melt and air, no conduction (the cells are
+/// independent ODEs with their own phase fraction), `box_kinetics`.
+fn vof_box_energy() -> ThermosetEnergy {
+    ThermosetEnergy {
+        phase: Some("alpha.melt".into()),
+        air: Some(PhaseThermal {
+            rho: RHO_AIR,
+            cp: CP_AIR,
+            lambda: 0.0,
+        }),
+        ..melt_energy(0.0, box_kinetics())
+    }
+}
+
+/// The melt's Newtonian transport model entries (nu 1e-3 m2/s).
+fn newtonian_melt() -> Dict {
+    Dict::new()
+        .entry("transportModel", Value::word("Newtonian"))
+        .entry("nu", 1e-3)
+}
+
+/// Writes the interFoam box at rest with the melt fractions `BOX_ALPHA`, run as `times`
+/// says (`box_times`): `melt` is the melt's transport model entries, `energy` the
+/// thermosetEnergy function object.
+fn setup_vof_box(dir: &Path, times: (f64, f64, f64), melt: Dict, energy: Dict) {
     box_mesh(dir, 2);
-    // No conduction: the cells are independent ODEs with their own phase fraction
-    let thermoset = format!(
-        "    thermoset\n    {{\n        type thermosetEnergy;\n        libs (\"libfoamfitFiber.so\");\n\
-         T T; cure cure; phase alpha.melt; phi phi; U U; {viscosity} viscousHeating yes;\n\
-         melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda 0; }}\n\
-         air {{ rho {RHO_AIR:?}; cp {CP_AIR:?}; lambda 0; }}\n{}\n    }}",
-        kamal_dict(&box_kinetics())
-    );
     box_common(
         dir,
         "interFoam",
-        dt,
-        &thermoset,
+        times,
+        energy,
         "div(rhoPhi,U) Gauss linear; div(phi,alpha) Gauss vanLeer; div(phirb,alpha) Gauss linear; \
          div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear; div(tauFiber) Gauss linear;",
     );
@@ -497,14 +614,16 @@ fn setup_vof_box(dir: &Path, dt: f64, melt: &str, viscosity: &str) {
          PIMPLE { momentumPredictor no; nOuterCorrectors 1; nCorrectors 1; \
          nNonOrthogonalCorrectors 0; pRefCell 0; pRefValue 0; }\n",
     );
-    write(
+    write_dict(
         dir,
         "constant/transportProperties",
         "dictionary",
-        &format!(
-            "phases (melt air);\nmelt {{ {melt} rho {RHO_MELT:?}; }}\n\
-             air {{ transportModel Newtonian; nu 1.48e-5; rho {RHO_AIR:?}; }}\nsigma 0;\n"
-        ),
+        Dict::new()
+            .raw("phases (melt air);")
+            .sub("melt", melt.entry("rho", RHO_MELT))
+            .raw(format!(
+                "air {{ transportModel Newtonian; nu 1.48e-5; rho {RHO_AIR:?}; }}\nsigma 0;"
+            )),
     );
     write(
         dir,
@@ -513,17 +632,17 @@ fn setup_vof_box(dir: &Path, dt: f64, melt: &str, viscosity: &str) {
         "dimensions [0 1 -2 0 0 0 0];\nvalue (0 0 0);\n",
     );
     let zg = "    walls { type zeroGradient; }";
-    write(
+    write_dict(
         dir,
         "0/alpha.melt",
         "volScalarField",
-        &scalar_field("[0 0 0 0 0 0 0]", &BOX_ALPHA, zg),
+        scalar_field("[0 0 0 0 0 0 0]", &BOX_ALPHA, zg),
     );
-    write(
+    write_dict(
         dir,
         "0/p_rgh",
         "volScalarField",
-        &scalar_field("[1 -1 -2 0 0 0 0]", &[0.0], zg),
+        scalar_field("[1 -1 -2 0 0 0 0]", &[0.0], zg),
     );
 }
 
@@ -536,7 +655,12 @@ fn vof_box_cures_only_the_melt() {
     let dt = 0.1;
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    setup_vof_box(dir, dt, "transportModel Newtonian; nu 1e-3;", "nu 1e-3;");
+    setup_vof_box(
+        dir,
+        box_times(dt),
+        newtonian_melt(),
+        constant_nu(&vof_box_energy(), 1e-3),
+    );
     run(dir, "blockMesh", &[]);
     let log = run(dir, "interFoam", &[]);
     assert!(log.contains("thermosetEnergy thermoset execute: T: min = "));
@@ -572,7 +696,15 @@ fn vof_box_cures_only_the_melt() {
 const NX: usize = 4;
 const NY: usize = 8;
 
-fn couette_case(dir: &Path, end_time: f64, dt: f64, functions: &str, fv_schemes_extra: &str) {
+/// The function object reading (and registering) the given fields from the time
+/// directory, nothing solving them.
+fn read_fields(fields: &str) -> Dict {
+    Dict::new().raw(format!(
+        "prescribed {{ type readFields; libs (\"libfieldFunctionObjects.so\"); fields ({fields}); }}"
+    ))
+}
+
+fn couette_case(dir: &Path, end_time: f64, dt: f64, functions: Dict, fv_schemes_extra: &str) {
     write(
         dir,
         "system/blockMeshDict",
@@ -587,15 +719,19 @@ fn couette_case(dir: &Path, end_time: f64, dt: f64, functions: &str, fv_schemes_
              frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}\n);\n"
         ),
     );
-    write(
+    write_dict(
         dir,
         "system/controlDict",
         "dictionary",
-        &format!(
-            "application pimpleFoam;\n{CONTROL_HEAD}endTime {end_time:?};\ndeltaT {dt:?};\n\
-             writeControl timeStep;\nwriteInterval {};\npurgeWrite 0;\n\
-             functions\n{{\n{functions}\n}}\n",
-            (end_time / dt).round() as usize
+        control_dict(
+            "pimpleFoam",
+            end_time,
+            dt,
+            &format!(
+                "writeControl timeStep;\nwriteInterval {};\npurgeWrite 0;\n",
+                (end_time / dt).round() as usize
+            ),
+            functions,
         ),
     );
     write(
@@ -634,11 +770,11 @@ fn couette_case(dir: &Path, end_time: f64, dt: f64, functions: &str, fv_schemes_
          bottom { type noSlip; }\n    top { type fixedValue; value uniform (1 0 0); }\n\
          left { type cyclic; }\n    right { type cyclic; }\n    frontAndBack { type empty; }\n}\n",
     );
-    write(
+    write_dict(
         dir,
         "0/p",
         "volScalarField",
-        &scalar_field("[0 2 -2 0 0 0 0]", &[0.0], &bc("type zeroGradient;")),
+        scalar_field("[0 2 -2 0 0 0 0]", &[0.0], &bc("type zeroGradient;")),
     );
 }
 
@@ -685,37 +821,33 @@ fn castro_macosko_matches_the_rust_model_cellwise() {
             cures.push(0.36 * y + 0.01 * i as f64);
         }
     }
-    couette_case(
-        dir,
-        0.003,
-        0.001,
-        "    prescribed { type readFields; libs (\"libfieldFunctionObjects.so\"); \
-         fields (T cure); }",
-        "",
-    );
-    write(
+    couette_case(dir, 0.003, 0.001, read_fields("T cure"), "");
+    let coeffs = CastroMacoskoDict {
+        model: m,
+        rho,
+        implicit_factor: k,
+        t_default,
+    };
+    write_dict(
         dir,
         "constant/transportProperties",
         "dictionary",
-        &format!(
-            "transportModel castroMacosko;\ncastroMacoskoCoeffs\n{{\n    B {:?}; Tb {:?}; n {:?}; \
-             tauStar {:?}; alphaGel {:?}; C1 {:?}; C2 {:?}; etaMax {:?};\n    rho {rho:?}; \
-             implicitFactor {k:?}; T T; cure cure; TDefault {t_default:?};\n}}\n",
-            m.b, m.tb, m.n, m.tau_star, m.alpha_gel, m.c1, m.c2, m.eta_max
-        ),
+        Dict::new()
+            .entry("transportModel", Value::word("castroMacosko"))
+            .sub("castroMacoskoCoeffs", coeffs.to_dict()),
     );
     let bc = couette_boundary();
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field("[0 0 0 1 0 0 0]", &temps, &bc),
+        scalar_field("[0 0 0 1 0 0 0]", &temps, &bc),
     );
-    write(
+    write_dict(
         dir,
         "0/cure",
         "volScalarField",
-        &scalar_field("[0 0 0 0 0 0 0]", &cures, &bc),
+        scalar_field("[0 0 0 0 0 0 0]", &cures, &bc),
     );
     run(dir, "blockMesh", &[]);
     let log = run(dir, "pimpleFoam", &[]);
@@ -793,18 +925,16 @@ fn write_couette_a(dir: &Path) {
         let (a11, a22) = (0.2 + 0.6 * x, 0.8 * (1.0 - (0.2 + 0.6 * x)) * y);
         let a33 = 1.0 - a11 - a22;
         let a12 = 0.3 * (a11 * a22).sqrt() * (2.0 * y - 1.0);
-        a.push(format!("({a11:?} {a12:?} 0 {a22:?} 0 {a33:?})"));
+        a.push([a11, a12, 0.0, a22, 0.0, a33]);
     }
-    let bc = couette_boundary();
-    write(
+    write_dict(
         dir,
         "0/A",
         "volSymmTensorField",
-        &format!(
-            "dimensions [0 0 0 0 0 0 0];\ninternalField nonuniform List<symmTensor> {}\n(\n{}\n);\n\
-             boundaryField\n{{\n{bc}\n}}\n",
-            a.len(),
-            a.join("\n")
+        field(
+            "[0 0 0 0 0 0 0]",
+            Value::nonuniform_symm_tensor(&a),
+            &couette_boundary(),
         ),
     );
 }
@@ -813,14 +943,17 @@ fn write_couette_a(dir: &Path) {
 /// `nu_implicit` and the fvOption coefficients `matrix` (the matrix viscosity entries);
 /// `nu_field` is written to 0/nuMatrix and registered by readFields when given. Returns
 /// the written U.
-fn couette_with_fibers(matrix: &str, nu_implicit: f64, nu_field: Option<f64>) -> Vec<[f64; 3]> {
+fn couette_with_fibers(
+    matrix: MatrixViscosity,
+    nu_implicit: f64,
+    nu_field: Option<f64>,
+) -> Vec<[f64; 3]> {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let functions = if nu_field.is_some() {
-        "    prescribed { type readFields; libs (\"libfieldFunctionObjects.so\"); \
-         fields (nuMatrix); }"
+        read_fields("nuMatrix")
     } else {
-        ""
+        Dict::new()
     };
     couette_case(dir, 0.005, 0.0001, functions, "div(tauFiber) Gauss linear;");
     write(
@@ -829,23 +962,14 @@ fn couette_with_fibers(matrix: &str, nu_implicit: f64, nu_field: Option<f64>) ->
         "dictionary",
         &format!("transportModel Newtonian;\nnu {nu_implicit:?};\n"),
     );
-    write(
-        dir,
-        "constant/fvOptions",
-        "dictionary",
-        &format!(
-            "fiberViscosity\n{{\n    type anisotropicViscosity;\n    active yes;\n\
-             anisotropicViscosityCoeffs\n    {{\n        fields (U);\n        A A;\n\
-             volumeFraction 0.1;\n        aspectRatio 22.16;\n        {matrix}\n    }}\n}}\n"
-        ),
-    );
+    fv_options(dir, &suspension(matrix, ViscosityForm::Printed, None));
     write_couette_a(dir);
     if let Some(v) = nu_field {
-        write(
+        write_dict(
             dir,
             "0/nuMatrix",
             "volScalarField",
-            &scalar_field(
+            scalar_field(
                 "[0 2 -1 0 0 0 0]",
                 &[v],
                 &format!(
@@ -879,14 +1003,22 @@ fn anisotropic_viscosity_nu_field_equals_the_constant() {
     }
     // Matrix nu 0.5 m2/s; the implicit viscosity 8 = 16 x 0.5 (above eta11 = 6.1, the
     // largest directional viscosity) in both modes, exactly representable
-    let constant = couette_with_fibers("nu 0.5;", 8.0, None);
-    let field = couette_with_fibers("nuField nuMatrix; implicitFactor 16;", 8.0, Some(0.5));
+    let constant_nu = MatrixViscosity::Constant {
+        nu: 0.5,
+        nu_implicit: None,
+    };
+    let nu_field = MatrixViscosity::Field {
+        nu_field: "nuMatrix",
+        implicit_factor: Some(16.0),
+    };
+    let constant = couette_with_fibers(constant_nu, 8.0, None);
+    let field = couette_with_fibers(nu_field, 8.0, Some(0.5));
     let d = max_diff(&constant, &field);
     // The fiber stress acts: U has a component across the gap, which plane Couette flow
     // of a Newtonian fluid does not have
     let uy = constant.iter().map(|u| u[1].abs()).fold(0.0, f64::max);
     // And the field is used: another field value gives another U
-    let other = couette_with_fibers("nuField nuMatrix; implicitFactor 16;", 8.0, Some(0.25));
+    let other = couette_with_fibers(nu_field, 8.0, Some(0.25));
     let d_other = max_diff(&constant, &other);
     println!(
         "anisotropicViscosity: max |U(nuField) - U(nu)| = {d:.2e} m/s; max |U_y| = {uy:.3e} m/s; \
@@ -916,49 +1048,20 @@ fn curing_couette(
     option_k: Option<f64>,
     energy_k: Option<f64>,
 ) -> (bool, String, Vec<Vec<f64>>) {
-    use foamfit::openfoam::plugin::{
-        AnisotropicViscosity, CastroMacoskoDict, MatrixViscosity, PhaseThermal, ThermosetEnergy,
-    };
     let (dt, steps) = (1e-3, 3);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
+    let energy = ThermosetEnergy {
+        libs: vec![],
+        implicit_factor: energy_k,
+        ..pimple_box_energy()
+    };
     couette_case(
         dir,
         dt * steps as f64,
         dt,
-        "",
+        thermoset(energy.to_dict()),
         "div(tauFiber) Gauss linear; div(phi,T) Gauss upwind; div(phi,cure) Gauss upwind;",
-    );
-    let energy = ThermosetEnergy {
-        libs: vec![],
-        phase: None,
-        implicit_factor: energy_k,
-        viscous_heating: true,
-        melt: PhaseThermal {
-            rho: RHO_MELT,
-            cp: CP_MELT,
-            lambda: 0.5,
-        },
-        air: None,
-        cure: box_kinetics(),
-    };
-    let file = |object: &str, location: &str, body: Dict| {
-        FoamFileWriter::new("dictionary", object)
-            .location(location)
-            .body(body)
-            .write(&dir.join(location).join(object))
-            .unwrap()
-    };
-    file(
-        "controlDict",
-        "system",
-        Dict::new()
-            .raw(format!(
-                "application pimpleFoam;\n{CONTROL_HEAD}endTime {:?};\ndeltaT {dt:?};\n\
-                 writeControl timeStep;\nwriteInterval {steps};\npurgeWrite 0;",
-                dt * steps as f64
-            ))
-            .sub("functions", Dict::new().sub("thermoset", energy.to_dict())),
     );
     let fv_solution = fs::read_to_string(dir.join("system/fvSolution")).unwrap();
     fs::write(
@@ -976,46 +1079,32 @@ fn curing_couette(
         implicit_factor: k,
         t_default: T0,
     };
-    file(
-        "transportProperties",
-        "constant",
+    write_dict(
+        dir,
+        "constant/transportProperties",
+        "dictionary",
         Dict::new()
-            .entry(
-                "transportModel",
-                foamfit::openfoam::format::dict::Value::word("castroMacosko"),
-            )
+            .entry("transportModel", Value::word("castroMacosko"))
             .sub("castroMacoskoCoeffs", viscosity.to_dict()),
     );
-    let option = AnisotropicViscosity {
-        fields: vec!["U".into()],
-        a: "A".into(),
-        volume_fraction: 0.1,
-        aspect_ratio: 22.16,
-        phase: None,
-        matrix: MatrixViscosity::Field {
-            nu_field: "nuMatrix",
-            implicit_factor: option_k,
-        },
-        viscosity_form: ViscosityForm::Printed,
+    let matrix = MatrixViscosity::Field {
+        nu_field: "nuMatrix",
+        implicit_factor: option_k,
     };
-    file(
-        "fvOptions",
-        "constant",
-        Dict::new().sub("fiberViscosity", option.to_dict()),
-    );
+    fv_options(dir, &suspension(matrix, ViscosityForm::Printed, None));
     write_couette_a(dir);
     let bc = couette_boundary();
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field("[0 0 0 1 0 0 0]", &[T0], &bc),
+        scalar_field("[0 0 0 1 0 0 0]", &[T0], &bc),
     );
-    write(
+    write_dict(
         dir,
         "0/cure",
         "volScalarField",
-        &scalar_field("[0 0 0 0 0 0 0]", &[0.05], &bc),
+        scalar_field("[0 0 0 0 0 0 0]", &[0.05], &bc),
     );
     run(dir, "blockMesh", &[]);
     let (ok, log) = launch(dir, "pimpleFoam", &[], &[]);
@@ -1105,22 +1194,17 @@ fn heated_couette(
 ) -> Vec<f64> {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let fiber_entries = if fibers.is_some() {
-        format!("tauFiber tauFiber; implicitFactor {k:?};")
-    } else {
-        String::new()
+    // The matrix's viscous heating from the constant nu; with the fibers also
+    // tauFiber:D and the solver's implicit part k nu
+    let energy = ThermosetEnergy {
+        implicit_factor: fibers.is_some().then_some(k),
+        ..melt_energy(0.0, NO_CURE)
     };
-    let thermoset = format!(
-        "    thermoset\n    {{\n        type thermosetEnergy;\n        libs (\"libfoamfitFiber.so\");\n\
-         T T; cure cure; phi phi; U U; nu {nu_matrix:?}; viscousHeating yes; {fiber_entries}\n\
-         melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda 0; }}\n\
-         kamalSourour {{ A1 0; E1 0; A2 0; E2 0; m 1; n 1; heatOfReaction 0; }}\n    }}"
-    );
     couette_case(
         dir,
         dt * steps as f64,
         dt,
-        &thermoset,
+        thermoset(constant_nu(&energy, nu_matrix)),
         "div(tauFiber) Gauss linear; div(phi,T) Gauss upwind; div(phi,cure) Gauss upwind;",
     );
     let fv_solution = fs::read_to_string(dir.join("system/fvSolution")).unwrap();
@@ -1146,67 +1230,48 @@ fn heated_couette(
         &format!("transportModel Newtonian;\nnu {nu_solver:?};\n"),
     );
     if let Some((a, form)) = fibers {
-        write(
-            dir,
-            "constant/fvOptions",
-            "dictionary",
-            &format!(
-                "fiberViscosity\n{{\n    type anisotropicViscosity;\n    active yes;\n\
-                 anisotropicViscosityCoeffs\n    {{\n        fields (U);\n        A A;\n\
-                 volumeFraction 0.1;\n        aspectRatio 22.16;\n        nu {nu_matrix:?};\n\
-                 viscosityForm {};\n    }}\n}}\n",
-                form.foam_name()
-            ),
-        );
-        write(
+        let matrix = MatrixViscosity::Constant {
+            nu: nu_matrix,
+            nu_implicit: None,
+        };
+        fv_options(dir, &suspension(matrix, form, None));
+        write_dict(
             dir,
             "0/A",
             "volSymmTensorField",
-            &format!(
-                "dimensions [0 0 0 0 0 0 0];\ninternalField uniform ({:?} {:?} {:?} {:?} {:?} {:?});\n\
-                 boundaryField\n{{\n{}\n}}\n",
-                a[0],
-                a[1],
-                a[2],
-                a[3],
-                a[4],
-                a[5],
-                couette_boundary()
-            ),
+            field("[0 0 0 0 0 0 0]", Value::uniform(&a), &couette_boundary()),
         );
     }
     // The steady solution u_x = G y as the initial field
-    let u: Vec<String> = (0..NX * NY)
+    let u: Vec<[f64; 3]> = (0..NX * NY)
         .map(|c| {
             let y = ((c / NX) as f64 + 0.5) / NY as f64 * 0.01;
-            format!("({:?} 0 0)", SHEAR_RATE * y)
+            [SHEAR_RATE * y, 0.0, 0.0]
         })
         .collect();
-    write(
+    write_dict(
         dir,
         "0/U",
         "volVectorField",
-        &format!(
-            "dimensions [0 1 -1 0 0 0 0];\ninternalField nonuniform List<vector> {}\n(\n{}\n);\n\
-             boundaryField\n{{\n    bottom {{ type noSlip; }}\n    top {{ type fixedValue; \
-             value uniform (1 0 0); }}\n    left {{ type cyclic; }}\n    right {{ type cyclic; }}\n\
-             frontAndBack {{ type empty; }}\n}}\n",
-            u.len(),
-            u.join("\n")
+        field(
+            "[0 1 -1 0 0 0 0]",
+            Value::nonuniform_vector(&u),
+            "    bottom { type noSlip; }\n    top { type fixedValue; value uniform (1 0 0); }\n\
+             left { type cyclic; }\n    right { type cyclic; }\n    frontAndBack { type empty; }",
         ),
     );
     let bc = couette_boundary();
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field("[0 0 0 1 0 0 0]", &[T0], &bc),
+        scalar_field("[0 0 0 1 0 0 0]", &[T0], &bc),
     );
-    write(
+    write_dict(
         dir,
         "0/cure",
         "volScalarField",
-        &scalar_field("[0 0 0 0 0 0 0]", &[0.0], &bc),
+        scalar_field("[0 0 0 0 0 0 0]", &[0.0], &bc),
     );
     run(dir, "blockMesh", &[]);
     let log = run(dir, "pimpleFoam", &[]);
@@ -1303,12 +1368,12 @@ fn bad_values_stop_the_run_naming_the_cell() {
     // overflows (which OpenFOAM's floating-point trap would turn into a bare SIGFPE)
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    setup_pimple_box(dir, 0.1);
-    write(
+    setup_pimple_box(dir, 0.1, &pimple_box_energy());
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 0 0 1 0 0 0]",
             &[-5.0],
             "    walls { type zeroGradient; }",
@@ -1332,15 +1397,10 @@ fn bad_values_stop_the_run_naming_the_cell() {
     // OpenFOAM reads) rho dH R overflows
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    setup_pimple_box(dir, 0.1);
-    let control = fs::read_to_string(dir.join("system/controlDict")).unwrap();
-    fs::write(
-        dir.join("system/controlDict"),
-        control
-            .replace("A1 100000.0;", "A1 1e300;")
-            .replace("heatOfReaction 100000.0;", "heatOfReaction 1e300;"),
-    )
-    .unwrap();
+    let mut energy = pimple_box_energy();
+    energy.cure.a1 = 1e300;
+    energy.cure.heat_of_reaction = 1e300;
+    setup_pimple_box(dir, 0.1, &energy);
     run(dir, "blockMesh", &[]);
     let (ok, log) = launch(dir, "pimpleFoam", &[], &[("FOAM_SIGFPE", "false")]);
     assert!(!ok, "pimpleFoam must stop");
@@ -1363,39 +1423,33 @@ fn interfoam_with_all_three_parts() {
     let dt = 0.1;
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let melt = format!(
-        "transportModel castroMacosko;\n    castroMacoskoCoeffs {{ B {:?}; Tb {:?}; n {:?}; \
-         tauStar {:?}; alphaGel {:?}; C1 {:?}; C2 {:?}; etaMax {:?}; implicitFactor {k:?}; \
-         T T; cure cure; TDefault {T0:?}; }}\n",
-        m.b, m.tb, m.n, m.tau_star, m.alpha_gel, m.c1, m.c2, m.eta_max
-    );
-    setup_vof_box(
-        dir,
-        dt,
-        &melt,
-        &format!("nuMatrix nuMatrix; tauFiber tauFiber; implicitFactor {k:?};"),
-    );
+    // The coefficients without their own rho: the plugin takes the phase's
+    let coeffs = CastroMacoskoDict {
+        model: m,
+        rho: RHO_MELT,
+        implicit_factor: k,
+        t_default: T0,
+    }
+    .to_dict()
+    .without("rho");
+    let melt = Dict::new()
+        .entry("transportModel", Value::word("castroMacosko"))
+        .sub("castroMacoskoCoeffs", coeffs);
+    let energy = ThermosetEnergy {
+        implicit_factor: Some(k),
+        ..vof_box_energy()
+    };
     // Three steps, each written
-    let control = fs::read_to_string(dir.join("system/controlDict")).unwrap();
-    fs::write(
-        dir.join("system/controlDict"),
-        control
-            .replace(&format!("endTime {T_END:?};"), "endTime 0.3;")
-            .replace(
-                &format!("writeInterval {WRITE_EVERY:?};"),
-                "writeInterval 0.1;",
-            ),
-    )
-    .unwrap();
-    write(
+    setup_vof_box(dir, (dt, 0.3, 0.1), melt, energy.to_dict());
+    fv_options(
         dir,
-        "constant/fvOptions",
-        "dictionary",
-        &format!(
-            "fiberViscosity\n{{\n    type anisotropicViscosity;\n    active yes;\n\
-             anisotropicViscosityCoeffs\n    {{\n        fields (U);\n        A A;\n\
-             volumeFraction 0.1;\n        aspectRatio 22.16;\n        nuField nuMatrix;\n\
-             implicitFactor {k:?};\n        phase alpha.melt;\n    }}\n}}\n"
+        &suspension(
+            MatrixViscosity::Field {
+                nu_field: "nuMatrix",
+                implicit_factor: Some(k),
+            },
+            ViscosityForm::Printed,
+            Some("alpha.melt"),
         ),
     );
     write(
@@ -1442,32 +1496,6 @@ fn interfoam_with_all_three_parts() {
     assert!(rel(nu_m[0], eta_start) > 1e-3);
 }
 
-/// Solves the dense system `m x = b` (Gaussian elimination with partial pivoting).
-fn solve_dense(mut m: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
-    let n = b.len();
-    for col in 0..n {
-        let p = (col..n)
-            .max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))
-            .unwrap();
-        m.swap(col, p);
-        b.swap(col, p);
-        let pivot = m[col].clone();
-        for row in col + 1..n {
-            let f = m[row][col] / pivot[col];
-            for (x, p) in m[row][col..].iter_mut().zip(&pivot[col..]) {
-                *x -= f * p;
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for row in (0..n).rev() {
-        let s: f64 = (row + 1..n).map(|c| m[row][c] * x[c]).sum();
-        x[row] = (b[row] - s) / m[row][row];
-    }
-    x
-}
-
 #[test]
 fn conduction_with_mixture_properties() {
     if !openfoam_ready("thermal plugin", "conduction_with_mixture_properties") {
@@ -1480,41 +1508,23 @@ fn conduction_with_mixture_properties() {
     let (dt, steps) = (0.1, 10);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    setup_vof_box(dir, dt, "transportModel Newtonian; nu 1e-3;", "nu 1e-3;");
-    let control = fs::read_to_string(dir.join("system/controlDict")).unwrap();
     let t_end = dt * steps as f64;
-    fs::write(
-        dir.join("system/controlDict"),
-        control
-            .replace(
-                &format!("melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda 0; }}"),
-                &format!("melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda {lambda_melt:?}; }}"),
-            )
-            .replace(
-                &format!("air {{ rho {RHO_AIR:?}; cp {CP_AIR:?}; lambda 0; }}"),
-                &format!("air {{ rho {RHO_AIR:?}; cp {CP_AIR:?}; lambda {lambda_air:?}; }}"),
-            )
-            .replace("A1 100000.0;", "A1 0.0;")
-            .replace("A2 1000000.0;", "A2 0.0;")
-            .replace(
-                &format!("endTime {T_END:?};"),
-                &format!("endTime {t_end:?};"),
-            )
-            .replace(
-                &format!("writeInterval {WRITE_EVERY:?};"),
-                &format!("writeInterval {t_end:?};"),
-            ),
-    )
-    .unwrap();
-    assert!(fs::read_to_string(dir.join("system/controlDict"))
-        .unwrap()
-        .contains(&format!("lambda {lambda_air:?}; }}")));
+    let mut fo = vof_box_energy();
+    fo.melt.lambda = lambda_melt;
+    fo.air.as_mut().unwrap().lambda = lambda_air;
+    (fo.cure.a1, fo.cure.a2) = (0.0, 0.0);
+    setup_vof_box(
+        dir,
+        (dt, t_end, t_end),
+        newtonian_melt(),
+        constant_nu(&fo, 1e-3),
+    );
     let t_init: Vec<f64> = (0..8).map(|i| 400.0 + 10.0 * i as f64).collect();
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 0 0 1 0 0 0]",
             &t_init,
             "    walls { type zeroGradient; }",
@@ -1537,19 +1547,23 @@ fn conduction_with_mixture_properties() {
         .collect();
     let mut t = t_init.clone();
     for _ in 0..steps {
-        let mut m = vec![vec![0.0; 8]; 8];
-        let mut b = vec![0.0; 8];
+        let mut m = nalgebra::SMatrix::<f64, 8, 8>::zeros();
+        let mut b = nalgebra::SVector::<f64, 8>::zeros();
         for i in 0..8 {
-            m[i][i] += rho_cp[i] / dt;
+            m[(i, i)] += rho_cp[i] / dt;
             b[i] = rho_cp[i] / dt * t[i];
             for bit in [1, 2, 4] {
                 let n = i ^ bit;
                 let g = 0.5 * (lambda[i] + lambda[n]) / (dx * dx);
-                m[i][i] += g;
-                m[i][n] -= g;
+                m[(i, i)] += g;
+                m[(i, n)] -= g;
             }
         }
-        t = solve_dense(m, b);
+        let next = m
+            .lu()
+            .solve(&b)
+            .expect("the implicit step's matrix is regular");
+        t = next.iter().copied().collect();
     }
     let worst = (0..8).map(|i| (t_of[i] - t[i]).abs()).fold(0.0, f64::max);
     let energy = |t: &[f64]| -> f64 { (0..8).map(|i| rho_cp[i] * t[i]).sum() };
@@ -1593,21 +1607,20 @@ fn upwind_transport_in_a_channel() {
              sides {{ type empty; faces ((1 5 4 0) (3 7 6 2) (0 3 2 1) (4 5 6 7)); }}\n);\n"
         ),
     );
-    let thermoset = format!(
-        "    thermoset\n    {{\n        type thermosetEnergy;\n        libs (\"libfoamfitFiber.so\");\n\
-         nu 1e-3; viscousHeating no;\n\
-         melt {{ rho {RHO_MELT:?}; cp {CP_MELT:?}; lambda 0; }}\n\
-         kamalSourour {{ A1 0; E1 0; A2 0; E2 0; m 1; n 1; heatOfReaction 0; }}\n    }}"
-    );
-    write(
+    let energy = ThermosetEnergy {
+        viscous_heating: false,
+        ..melt_energy(0.0, NO_CURE)
+    };
+    write_dict(
         dir,
         "system/controlDict",
         "dictionary",
-        &format!(
-            "application pimpleFoam;\n{CONTROL_HEAD}endTime {:?};\ndeltaT {dt:?};\n\
-             writeControl timeStep;\nwriteInterval {steps};\npurgeWrite 0;\n\
-             functions\n{{\n{thermoset}\n}}\n",
-            dt * steps as f64
+        control_dict(
+            "pimpleFoam",
+            dt * steps as f64,
+            dt,
+            &format!("writeControl timeStep;\nwriteInterval {steps};\npurgeWrite 0;\n"),
+            thermoset(constant_nu(&energy, 1e-3)),
         ),
     );
     write(
@@ -1652,32 +1665,32 @@ fn upwind_transport_in_a_channel() {
             "    inlet {{ {inlet} }}\n    outlet {{ type zeroGradient; }}\n    sides {{ type empty; }}"
         )
     };
-    write(
+    write_dict(
         dir,
         "0/p",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 2 -2 0 0 0 0]",
             &[0.0],
             "    inlet { type zeroGradient; }\n    outlet { type fixedValue; value uniform 0; }\n\
              sides { type empty; }",
         ),
     );
-    write(
+    write_dict(
         dir,
         "0/T",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 0 0 1 0 0 0]",
             &[T0],
             &bc(&format!("type fixedValue; value uniform {t_in:?};")),
         ),
     );
-    write(
+    write_dict(
         dir,
         "0/cure",
         "volScalarField",
-        &scalar_field(
+        scalar_field(
             "[0 0 0 0 0 0 0]",
             &[0.0],
             &bc(&format!("type fixedValue; value uniform {c_in:?};")),
