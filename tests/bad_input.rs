@@ -5,22 +5,12 @@
 
 mod common;
 
+use common::{copy_dir, foamfit, foamfit_cmd, s};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn foamfit<I, S>(args: I) -> Output
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .args(args)
-        .output()
-        .expect("foamfit runs")
-}
-
 fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+    common::repo().join(p)
 }
 
 /// Asserts a failure (exit 1) whose error (the last line on stderr, after any report
@@ -42,23 +32,6 @@ fn succeeds(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "{err}");
     err
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let t = to.join(e.file_name());
-        if e.path().is_dir() {
-            copy_dir(&e.path(), &t);
-        } else {
-            std::fs::copy(e.path(), t).unwrap();
-        }
-    }
 }
 
 const FT: [&str; 7] = [
@@ -97,14 +70,20 @@ fn crashes_become_bounded_errors() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o.csv");
     // 1e15 output times: refused before anything is allocated or written.
-    let o = foamfit(FT.iter().copied().chain([
-        "--t-end",
-        "1e6",
-        "--output-interval",
-        "1e-9",
-        "--out",
-        s(&out),
-    ]));
+    let o = foamfit(
+        &[
+            &FT[..],
+            &[
+                "--t-end",
+                "1e6",
+                "--output-interval",
+                "1e-9",
+                "--out",
+                s(&out),
+            ],
+        ]
+        .concat(),
+    );
     fails(&o, &["--output-interval", "1e15 output times", "at least"]);
     assert!(!out.exists());
     // The same through a parameters file: named by file and key.
@@ -115,7 +94,7 @@ fn crashes_become_bounded_errors() {
          [solver]\nt_end = 1e6\noutput_interval = 1e-9\n",
     )
     .unwrap();
-    let o = foamfit(["solve", "--params", s(&p)]);
+    let o = foamfit(&["solve", "--params", s(&p)]);
     fails(&o, &["p.toml", "[solver] output_interval", "output times"]);
 
     // A compact list of 44739242 tensors in a 1 kB field: refused, not 4 GB.
@@ -131,7 +110,7 @@ fn crashes_become_bounded_errors() {
         &text[end..]
     );
     std::fs::write(&a, compact).unwrap();
-    let o = foamfit([
+    let o = foamfit(&[
         "profile",
         s(&case),
         "--along-flow",
@@ -153,7 +132,7 @@ fn crashes_become_bounded_errors() {
     let sp = dir.path().join("scene.toml");
     std::fs::write(&sp, bad).unwrap();
     let plate = dir.path().join("plate");
-    let o = foamfit([
+    let o = foamfit(&[
         "prepare",
         "plate",
         "--speed",
@@ -192,7 +171,7 @@ fn unphysical_fields_are_refused_by_compare_and_profile() {
         copy_dir(&repo("tests/data/compare/slab"), &case);
         std::fs::write(case.join("1/A"), good.replacen(first, bad, 1)).unwrap();
         let out = dir.path().join("mse.csv");
-        let o = foamfit([
+        let o = foamfit(&[
             "compare",
             s(&ct),
             "--case",
@@ -203,7 +182,7 @@ fn unphysical_fields_are_refused_by_compare_and_profile() {
         ]);
         fails(&o, &["1/A", "cell 0", key, "not an orientation tensor"]);
         assert!(!out.exists());
-        let o = foamfit([
+        let o = foamfit(&[
             "profile",
             s(&case),
             "--along-flow",
@@ -226,13 +205,13 @@ fn ct_z_outside_the_part() {
     ] {
         let ct = dir.path().join(name);
         std::fs::write(&ct, text).unwrap();
-        let o = foamfit(["compare", s(&ct), "--case", s(&slab), "--no-postprocess"]);
+        let o = foamfit(&["compare", s(&ct), "--case", s(&slab), "--no-postprocess"]);
         fails(&o, &[name, "outside the part", "thick"]);
     }
     // 2.05 mm: within one cell (0.18 mm) of the 2 mm wall: a warning with the count.
     let ct = dir.path().join("ct1-wall.csv");
     std::fs::write(&ct, slab_ct(1.0, Some(2.05))).unwrap();
-    let o = foamfit(["compare", s(&ct), "--case", s(&slab), "--no-postprocess"]);
+    let o = foamfit(&["compare", s(&ct), "--case", s(&slab), "--no-postprocess"]);
     let err = succeeds(&o);
     assert!(
         err.contains("warning") && err.contains("1 CT point(s)") && err.contains("beyond the wall"),
@@ -257,7 +236,7 @@ fn fit_data_of_different_ranges_and_negative_times() {
         args.extend(files.iter().map(|p| s(p).to_string()));
         args.extend(["--out".to_string(), s(&out).to_string()]);
         args.extend(extra.iter().map(|x| x.to_string()));
-        foamfit(args)
+        foamfit(&args)
     };
     let o = fit(&[&a, &b], &[]);
     fails(
@@ -277,7 +256,7 @@ fn plate_speed_needs_a_sane_range() {
     let dir = tempfile::tempdir().unwrap();
     for v in ["1e300", "0", "-50", "nan"] {
         let out = dir.path().join("plate");
-        let o = foamfit(["prepare", "plate", "--speed", v, "--out", s(&out)]);
+        let o = foamfit(&["prepare", "plate", "--speed", v, "--out", s(&out)]);
         fails(&o, &["--speed", "sane range", "cm^3/s"]);
         assert!(!out.exists());
     }
@@ -316,7 +295,7 @@ fn partial_runs_are_recognised() {
     // compare says so.
     let ct = dir.path().join("ct1.csv");
     std::fs::write(&ct, slab_ct(1.0, None)).unwrap();
-    let o = foamfit(["compare", s(&ct), "--case", s(&case), "--no-postprocess"]);
+    let o = foamfit(&["compare", s(&ct), "--case", s(&case), "--no-postprocess"]);
     let err = succeeds(&o);
     assert!(
         err.contains("partial run") && err.contains(RUN_RECORD),
@@ -379,7 +358,7 @@ fn absurd_values_are_named_with_a_sane_range() {
         let o = foamfit(&args);
         fails(&o, &[flag, value, "sane range", key]);
     }
-    let o = foamfit([
+    let o = foamfit(&[
         "solve",
         "--model",
         "ard-rsc",
@@ -401,7 +380,7 @@ fn absurd_values_are_named_with_a_sane_range() {
         "format = 1\n[fiber]\naspect_ratio = 1e308\n[model]\nname = \"ft\"\nci = 0.0038\n",
     )
     .unwrap();
-    let o = foamfit(["solve", "--params", s(&p), "--t-end", "1"]);
+    let o = foamfit(&["solve", "--params", s(&p), "--t-end", "1"]);
     fails(&o, &["p.toml", "fiber.aspect_ratio", "sane range"]);
     // [solver] t_end = 0: the file and key, not a flag that was not given.
     std::fs::write(
@@ -410,19 +389,19 @@ fn absurd_values_are_named_with_a_sane_range() {
          [solver]\nt_end = 0\n",
     )
     .unwrap();
-    let o = foamfit(["solve", "--params", s(&p)]);
+    let o = foamfit(&["solve", "--params", s(&p)]);
     let err = fails(&o, &["p.toml: [solver] t_end must be > 0"]);
     assert!(!err.contains("--t-end"), "{err}");
 }
 
 #[test]
 fn negative_numbers_are_values_then_validated() {
-    let o = foamfit(["compare", "x.csv", "--case", "c", "--time", "-1"]);
+    let o = foamfit(&["compare", "x.csv", "--case", "c", "--time", "-1"]);
     let err = fails(&o, &["--time", "-1", ">= 0"]);
     assert!(!err.contains("unexpected argument"), "{err}");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cub");
-    let o = foamfit([
+    let o = foamfit(&[
         "prepare",
         "cuboid",
         "--params",
@@ -449,7 +428,7 @@ fn csv_files_with_a_byte_order_mark_are_read() {
     let f = dir.path().join("ct1.csv");
     std::fs::write(&f, ct).unwrap();
     let slab = repo("tests/data/compare/slab");
-    succeeds(&foamfit([
+    succeeds(&foamfit(&[
         "compare",
         s(&f),
         "--case",
@@ -470,7 +449,7 @@ fn long_values_are_cut_and_the_right_row_is_blamed() {
     )
     .unwrap();
     let out = dir.path().join("o.toml");
-    let o = foamfit([
+    let o = foamfit(&[
         "fit",
         "--model",
         "ft",
@@ -489,10 +468,10 @@ fn long_values_are_cut_and_the_right_row_is_blamed() {
         .to_string();
     assert!(e.starts_with("jump.csv:4:") && e.contains("z = 99"), "{e}");
     // The OS error once, not twice.
-    let o = foamfit(["solve", "--params", "/nonexistent/p.toml"]);
+    let o = foamfit(&["solve", "--params", "/nonexistent/p.toml"]);
     let err = fails(&o, &["/nonexistent/p.toml", "os error 2"]);
     assert_eq!(err.matches("os error 2").count(), 1, "{err}");
-    let o = foamfit([
+    let o = foamfit(&[
         "compare",
         "/nonexistent/ct1.csv",
         "--case",
@@ -513,26 +492,23 @@ fn outputs_are_checked_before_the_work() {
     std::fs::write(&out, "the good old result\n").unwrap();
     // solve: a bad --plot does not let --out be replaced.
     for plot in ["/nonexistent/p.png", "p.jpg"] {
-        let o =
-            foamfit(
-                FT.iter()
-                    .copied()
-                    .chain(["--t-end", "10", "--out", s(&out), "--plot", plot]),
-            );
+        let o = foamfit(
+            &[
+                &FT[..],
+                &["--t-end", "10", "--out", s(&out), "--plot", plot],
+            ]
+            .concat(),
+        );
         fails(&o, &["--plot", plot]);
         assert_eq!(
             std::fs::read_to_string(&out).unwrap(),
             "the good old result\n"
         );
     }
-    let o = foamfit(
-        FT.iter()
-            .copied()
-            .chain(["--t-end", "10", "--out", "/nonexistent/o.csv"]),
-    );
+    let o = foamfit(&[&FT[..], &["--t-end", "10", "--out", "/nonexistent/o.csv"]].concat());
     fails(&o, &["--out", "does not exist"]);
     // fit: --out is checked before the data is read and fitted.
-    let o = foamfit([
+    let o = foamfit(&[
         "fit",
         "--model",
         "ft",
@@ -545,7 +521,7 @@ fn outputs_are_checked_before_the_work() {
     fails(&o, &["--out", "/nonexistent/dir"]);
     // profile: a .jpg plot is refused before the CSV goes to stdout.
     let slab = repo("tests/data/compare/slab");
-    let o = foamfit([
+    let o = foamfit(&[
         "profile",
         s(&slab),
         "--along-flow",
@@ -560,7 +536,7 @@ fn outputs_are_checked_before_the_work() {
     let ct = dir.path().join("ct1.csv");
     std::fs::write(&ct, slab_ct(1.0, None)).unwrap();
     let mse = dir.path().join("mse.csv");
-    let o = foamfit([
+    let o = foamfit(&[
         "compare",
         s(&ct),
         "--case",
@@ -588,7 +564,7 @@ fn run_names_a_missing_application_and_records_an_interrupt() {
     let dir = tempfile::tempdir().unwrap();
     let case = dir.path().join("cub");
     let params = repo("of-cases/params/ard-rsc-table4.toml");
-    succeeds(&foamfit([
+    succeeds(&foamfit(&[
         "prepare",
         "cuboid",
         "--params",
@@ -608,7 +584,7 @@ fn run_names_a_missing_application_and_records_an_interrupt() {
     let bad = good.replacen(&app, "application     nonexistentFoam;", 1);
     assert_ne!(bad, good);
     std::fs::write(&control, bad).unwrap();
-    let o = foamfit(["run", s(&case)]);
+    let o = foamfit(&["run", s(&case)]);
     let err = fails(
         &o,
         &["controlDict", "application 'nonexistentFoam'", "PATH"],
@@ -618,7 +594,7 @@ fn run_names_a_missing_application_and_records_an_interrupt() {
 
     // Ctrl-C once the solver is under way (results written at t = 1 and 2): foamfit and
     // the solver stop, the record says where, crosscheck says the run is partial.
-    let child = Command::new(env!("CARGO_BIN_EXE_foamfit"))
+    let child = foamfit_cmd()
         .args(["run", s(&case)])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
@@ -655,6 +631,6 @@ fn run_names_a_missing_application_and_records_an_interrupt() {
     );
     let t = rec.last_time.expect("last time");
     assert!((2.5..60.0).contains(&t), "{t}");
-    let o = foamfit(["crosscheck", s(&case)]);
+    let o = foamfit(&["crosscheck", s(&case)]);
     fails(&o, &["partial run", "interrupted at t = ", "not OK"]);
 }

@@ -1,18 +1,9 @@
 //! `foamfit solve` end to end: the CSV contract, params files, and bad input.
 
+mod common;
+
+use common::{foamfit, stderr};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn foamfit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .args(args)
-        .output()
-        .expect("run foamfit")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 const FT: &[&str] = &[
     "solve",

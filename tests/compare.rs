@@ -7,17 +7,16 @@ use foamfit::results::compare::{
     read_ct_csv, resolve_time, sample_column, synthetic_ct, CaseScene, CompareError, CtProfile,
     Layer, MeshUnit, Position, Sampling, SprueSide, Surface, TimeSel,
 };
+mod common;
+
+use common::{copy_dir, foamfit_cmd};
+use foamfit::openfoam::run::openfoam_command;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn data(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/compare")
         .join(p)
-}
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
 }
 
 const MIN: Surface = Surface {
@@ -438,7 +437,11 @@ fn missing_centres_without_postprocess_is_an_error() {
     let e = read_case(&case, "A", TimeSel::Latest, MeshUnit::M, false).unwrap_err();
     assert!(e.to_string().contains("no cell centres"), "{e}");
     // With OpenFOAM installed, postProcess -func writeCellCentres writes them.
-    if Command::new("postProcess").arg("-help").output().is_ok() {
+    if openfoam_command("postProcess")
+        .arg("-help")
+        .output()
+        .is_ok()
+    {
         let d = read_case(&case, "A", TimeSel::Latest, MeshUnit::M, true).unwrap();
         assert!(case.join("1/C").exists());
         let s = read_case(&data("slab"), "A", TimeSel::Latest, MeshUnit::M, false).unwrap();
@@ -460,19 +463,6 @@ fn missing_centres_without_postprocess_is_an_error() {
     }
 }
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let t = to.join(e.file_name());
-        if e.path().is_dir() {
-            copy_dir(&e.path(), &t);
-        } else {
-            std::fs::copy(e.path(), t).unwrap();
-        }
-    }
-}
-
 // ---------------------------------------------------------------------------------------
 // CLI
 // ---------------------------------------------------------------------------------------
@@ -486,7 +476,7 @@ fn cli_compare_table_csv_and_plots() {
     let out = dir.path().join("mse.csv");
     let plot = dir.path().join("cmp.svg");
     let prof = dir.path().join("prof.csv");
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("compare")
         .arg(&ct)
         .arg("--case")
@@ -535,7 +525,7 @@ fn cli_compare_bad_input_is_one_line() {
     let ct = dir.path().join("ct1.csv");
     std::fs::write(&ct, "z,A11,A22\n0.1,0.8,0.1\n0.05,0.8,0.1\n").unwrap();
     let run = |extra: &[&str], ct: &Path| {
-        let o = bin()
+        let o = foamfit_cmd()
             .arg("compare")
             .arg(ct)
             .arg("--case")
@@ -575,7 +565,7 @@ fn cli_compare_bad_input_is_one_line() {
 fn cli_profile_and_synthetic_generator() {
     let dir = tempfile::tempdir().unwrap();
     let ct = dir.path().join("ct1.csv");
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("compare")
         .arg("--synthetic-ct")
         .arg(&ct)
@@ -590,7 +580,7 @@ fn cli_profile_and_synthetic_generator() {
     read_ct_csv(&ct).unwrap();
 
     let plot = dir.path().join("flow.png");
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("profile")
         .arg(data("slab"))
         .args(["--along-flow", "surface", "--ct"])
@@ -607,7 +597,7 @@ fn cli_profile_and_synthetic_generator() {
     assert!(lines[1].starts_with("slab,25,0,"));
     assert!(plot.exists());
 
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("profile")
         .arg(data("slab"))
         .args(["--along-flow", "core"])
@@ -713,7 +703,7 @@ fn cli_compare_against_a_reference_case() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("conv.csv");
     let prof = dir.path().join("conv-profiles.csv");
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("compare")
         .arg("--reference-case")
         .arg(data("slab"))
@@ -769,7 +759,7 @@ fn cli_compare_against_a_reference_case() {
     assert!(dir.path().join("conv-mse.svg").exists());
 
     // same time: the decomposed copy reproduces the serial reference exactly
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("compare")
         .arg("--reference-case")
         .arg(data("slab"))
@@ -789,7 +779,7 @@ fn cli_compare_against_a_reference_case() {
     assert_eq!(mses, [0.0; 3], "{stdout}");
 
     // CT files and a reference case together: refused
-    let o = bin()
+    let o = foamfit_cmd()
         .arg("compare")
         .arg(dir.path().join("ct1.csv"))
         .arg("--reference-case")

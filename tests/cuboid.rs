@@ -11,11 +11,15 @@
 
 mod common;
 
-use common::{openfoam_ready, plugin_dir, repo, OPENFOAM_DIR};
+use common::{
+    copy_dir, foamfit, foamfit_with_plugin, ok, openfoam_ready, plugin_library, repo, s,
+    stand_in_plugin, stderr,
+};
+use foamfit::openfoam::run::openfoam_command;
 use foamfit::openfoam::{read_field, read_vector_field};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::OnceLock;
 
 const PARAMS: &str = "of-cases/params/ard-rsc-table4.toml";
@@ -23,28 +27,6 @@ const PARAMS: &str = "of-cases/params/ard-rsc-table4.toml";
 fn params() -> &'static Path {
     static P: OnceLock<PathBuf> = OnceLock::new();
     P.get_or_init(|| repo().join(PARAMS))
-}
-
-fn foamfit(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .args(args)
-        .output()
-        .expect("foamfit runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-#[track_caller]
-fn ok(o: Output) -> String {
-    let e = stderr(&o);
-    assert!(o.status.success(), "foamfit failed: {e}");
-    e
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("UTF-8 path")
 }
 
 /// Writes and runs a 5 s cuboid case with extra `prepare` flags.
@@ -80,42 +62,24 @@ fn serial_case() -> &'static Path {
     })
 }
 
-fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let target = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_dir(&e.path(), &target);
-        } else {
-            fs::copy(e.path(), target).unwrap();
-        }
-    }
-}
-
 /// A folder with a stand-in plugin library (for tests that only write cases).
 fn fake_plugin_dir() -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
-    fs::create_dir(d.path().join("lib")).unwrap();
-    fs::write(d.path().join("lib/libfoamfitFiber.so"), b"").unwrap();
+    stand_in_plugin(d.path());
     d
 }
 
 fn prepare_with_plugin(plugin: &Path, out: &Path, extra: &[&str]) -> Output {
     let mut a = vec![
-        "prepare".to_string(),
-        "cuboid".into(),
-        "--params".into(),
-        s(params()).into(),
-        "--out".into(),
-        s(out).into(),
+        "prepare",
+        "cuboid",
+        "--params",
+        s(params()),
+        "--out",
+        s(out),
     ];
-    a.extend(extra.iter().map(|x| x.to_string()));
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .args(&a)
-        .env("FOAMFIT_PLUGIN_DIR", plugin)
-        .output()
-        .unwrap()
+    a.extend_from_slice(extra);
+    foamfit_with_plugin(plugin, &a)
 }
 
 #[test]
@@ -300,8 +264,7 @@ fn run_fails_when_the_plugin_does_not_load() {
     ]));
     let cd = dir.join("system/controlDict");
     let text = fs::read_to_string(&cd).unwrap();
-    let lib = plugin_dir().join("lib/libfoamfitFiber.so");
-    let lib = fs::canonicalize(lib).unwrap();
+    let lib = plugin_library();
     let bogus = text.replace(s(&lib), "/nonexistent/libfoamfitFiber.so");
     assert_ne!(bogus, text);
     fs::write(&cd, bogus).unwrap();
@@ -347,13 +310,11 @@ fn dictionaries_are_read_by_foam_dictionary() {
         "--out",
         s(&dir),
     ]));
-    let wm = std::env::var_os("WM_PROJECT_DIR").unwrap_or_else(|| OPENFOAM_DIR.into());
     let value = |file: &str, entry: &str| -> String {
-        let o = Command::new("foamDictionary")
+        let o = openfoam_command("foamDictionary")
             .args(["-entry", entry, "-value", file])
             .current_dir(&dir)
             .env("PWD", &dir)
-            .env("WM_PROJECT_DIR", &wm)
             .output()
             .unwrap();
         assert!(
@@ -376,11 +337,10 @@ fn dictionaries_are_read_by_foam_dictionary() {
         "0/p",
         "0/A",
     ] {
-        let o = Command::new("foamDictionary")
+        let o = openfoam_command("foamDictionary")
             .arg(f)
             .current_dir(&dir)
             .env("PWD", &dir)
-            .env("WM_PROJECT_DIR", &wm)
             .output()
             .unwrap();
         assert!(o.status.success(), "foamDictionary {f}: {}", stderr(&o));
@@ -506,11 +466,10 @@ fn prepare_bad_input() {
             .replace("name = \"ibof5\"", "name = \"hybrid\""),
     )
     .unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .args(["prepare", "cuboid", "--params", s(&p), "--out", s(&dir)])
-        .env("FOAMFIT_PLUGIN_DIR", plugin.path())
-        .output()
-        .unwrap();
+    let o = foamfit_with_plugin(
+        plugin.path(),
+        &["prepare", "cuboid", "--params", s(&p), "--out", s(&dir)],
+    );
     assert!(
         !o.status.success() && stderr(&o).contains("ibof5"),
         "{}",

@@ -7,11 +7,12 @@
 
 mod common;
 
-use common::{foamfit, ok, openfoam_ready, plugin_library, repo, s};
+use common::{
+    foamfit, foamfit_with_plugin, ok, openfoam_ready, plugin_library, repo, s, stand_in_plugin,
+};
 use foamfit::openfoam::check::disk::{check_disk, CellCheck, Layer};
 use foamfit::openfoam::scene::disk::{face_fluxes, DiskSpec};
 use foamfit::openfoam::{read_cell_centres, read_label_list};
-use std::process::Command;
 
 /// Largest |A_OF - A_ref| of the 40 x 10 upwind disk, from the convergence study
 /// (docs/disk.md: 8.17e-2 measured, at the first radial cells next to the gate) plus 10 %.
@@ -176,8 +177,7 @@ fn prepare_disk_bad_input() {
     let out = tmp.path().join("d");
     // A stand-in plugin library: these cases are refused before anything runs.
     let plugin = tmp.path().join("plugin");
-    std::fs::create_dir_all(plugin.join("lib")).unwrap();
-    std::fs::write(plugin.join("lib/libfoamfitFiber.so"), b"").unwrap();
+    stand_in_plugin(&plugin);
     for (flags, msg) in [
         (vec!["--r-inner", "0.2"], "r-inner < r-outer"),
         (vec!["--cells-gap", "0"], "cells must be"),
@@ -186,11 +186,7 @@ fn prepare_disk_bad_input() {
     ] {
         let mut a = vec!["prepare", "disk", "--params", s(&params), "--out", s(&out)];
         a.extend(flags);
-        let o = Command::new(env!("CARGO_BIN_EXE_foamfit"))
-            .args(&a)
-            .env("FOAMFIT_PLUGIN_DIR", &plugin)
-            .output()
-            .unwrap();
+        let o = foamfit_with_plugin(&plugin, &a);
         let e = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && e.contains(msg), "{e}");
         assert!(!out.exists());

@@ -1,16 +1,14 @@
 //! `foamfit fit` on bad input: each case gives a clear error naming the file (and line)
 //! and a non-zero exit, and writes no parameters file.
 
+mod common;
+
+use common::foamfit_cmd;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const GOOD_ROW0: &str = "0,1,0,0,0,0,0,0,0,0";
 const GOOD_ROW1: &str = "0.5,0.9,0.2,0,0.2,0.1,0,0,0,0";
 const GOOD_ROW2: &str = "1,0.7,0.3,0,0.3,0.3,0,0,0,0";
-
-fn foamfit() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-}
 
 /// Runs `foamfit fit --model ft` on one file with `content`; returns (exit ok, stderr, out
 /// path existed afterwards).
@@ -18,7 +16,7 @@ fn fit_on(dir: &Path, name: &str, content: &str) -> (bool, String, bool) {
     let data = dir.join(name);
     std::fs::write(&data, content).unwrap();
     let out = dir.join(format!("{name}.toml"));
-    let o = foamfit()
+    let o = foamfit_cmd()
         .args([
             "fit",
             "--model",
@@ -121,7 +119,7 @@ fn asymmetric_and_indefinite_rows() {
 fn missing_file_and_unknown_header() {
     let dir = tempfile::tempdir().unwrap();
     let missing: PathBuf = dir.path().join("nope.csv");
-    let o = foamfit()
+    let o = foamfit_cmd()
         .args(["fit", "--model", "ft", "--aspect-ratio", "4.4"])
         .arg(&missing)
         .arg("--out")
@@ -149,7 +147,7 @@ fn realizations_that_do_not_overlap() {
     std::fs::write(&a, format!("{GOOD_ROW0}\n{GOOD_ROW1}\n")).unwrap();
     std::fs::write(&b, "5,1,0,0,0,0,0,0,0,0\n6,0.9,0.2,0,0.2,0.1,0,0,0,0\n").unwrap();
     let out = dir.path().join("o.toml");
-    let o = foamfit()
+    let o = foamfit_cmd()
         .args([
             "fit",
             "--model",
@@ -193,7 +191,7 @@ fn bad_flags() {
             "--shear-rate",
         ),
     ] {
-        let o = foamfit()
+        let o = foamfit_cmd()
             .arg("fit")
             .args(&flags)
             .arg(&data)

@@ -3,6 +3,9 @@
 //! bundled SPH data, recover known ARD-RSC parameters from data the model itself made, and
 //! be deterministic for a seed. Speed is measured by `scripts/bench-fit.sh`, not here.
 
+mod common;
+
+use common::{foamfit_cmd, run_ok};
 use foamfit::numerics::closure::ClosureKind;
 use foamfit::numerics::fit::{
     default_integrator, fit_ensemble, fit_target_with, Budget, FitOptions, FitSetup, NoProgress,
@@ -14,7 +17,6 @@ use foamfit::numerics::micro::{read_ensemble, MicroSeries};
 use foamfit::numerics::model::ModelKind;
 use foamfit::numerics::params::{FiberParams, Params};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const SPH_ASPECT_RATIO: f64 = 4.431135;
 
@@ -121,21 +123,6 @@ fn ga_lm_leaves_the_ft_corner_for_mrd_and_the_rpr_families() {
     }
 }
 
-fn foamfit() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-}
-
-fn run_ok(cmd: &mut Command) -> String {
-    let o = cmd.output().unwrap();
-    assert!(
-        o.status.success(),
-        "{:?} failed: {}",
-        cmd,
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
 /// Data made by ARD-RSC itself (kappa 0.5, b = 3e-3, -1e-3, 2e-3, -1e-3, 5e-4; aspect
 /// ratio 10, 0 to 60 s, solved at rtol 1e-10) are fitted back by `--optimizer ga-lm`.
 /// From `A0 = e1e1` in simple shear `A` stays near rank one in the shear plane, where
@@ -148,7 +135,7 @@ fn ga_lm_recovers_ard_rsc_parameters_from_its_own_data() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("ard.csv");
     run_ok(
-        foamfit()
+        foamfit_cmd()
             .args(["solve", "--aspect-ratio", "10", "--shear-rate", "1"])
             .args(["--model", "ard-rsc", "--kappa", "0.5"])
             .args(["--b", "3e-3,-1e-3,2e-3,-1e-3,5e-4"])
@@ -159,7 +146,7 @@ fn ga_lm_recovers_ard_rsc_parameters_from_its_own_data() {
     );
     let out = dir.path().join("ard.toml");
     run_ok(
-        foamfit()
+        foamfit_cmd()
             .args(["fit", "--model", "ard-rsc", "--aspect-ratio", "10"])
             .args(["--optimizer", "ga-lm", "--seed", "3", "--no-realizations"])
             .arg(&csv)

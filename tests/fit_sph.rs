@@ -4,6 +4,9 @@
 //! fits on volfrac1, volfrac10 and volfrac30 (about 11 s in release) run in release builds
 //! only (`cargo test --release --test fit_sph`); in debug they are ignored.
 
+mod common;
+
+use common::foamfit_cmd;
 use foamfit::numerics::closure::ClosureKind;
 use foamfit::numerics::fit::{
     default_integrator, fit_ensemble, fit_target, Budget, FitOptions, FitSetup, NoProgress, Target,
@@ -14,7 +17,6 @@ use foamfit::numerics::micro::{read_ensemble, Ensemble, MicroSeries};
 use foamfit::numerics::model::ModelKind;
 use foamfit::numerics::params::Params;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const SPH_ASPECT_RATIO: f64 = 4.431135;
 
@@ -119,7 +121,7 @@ fn cli_fits(volfrac: u32, budget: &str) -> Vec<f64> {
     let mut out = vec![];
     for model in ["ft", "rsc", "ard-rsc"] {
         let toml = dir.path().join(format!("{model}.toml"));
-        let o = Command::new(env!("CARGO_BIN_EXE_foamfit"))
+        let o = foamfit_cmd()
             .args(["fit", "--model", model, "--aspect-ratio", "4.431135"])
             .args(["--budget", budget])
             .args(files(volfrac))

@@ -2,12 +2,15 @@
 //! scripts/make-parser-fixtures.sh), and dictionary-writer round trips through
 //! OpenFOAM's `foamDictionary`.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use foamfit::openfoam::format::dict::{Dict, FoamFileWriter, Value};
 use foamfit::openfoam::format::field::field_from_bytes;
+use foamfit::openfoam::run::openfoam_command;
 use foamfit::openfoam::{
     mesh_n_cells, read_case_field, read_cell_centres, read_decomposed_field, read_dict, read_field,
     read_label_list, read_scalar_field, read_symm_tensor_field, read_tensor_field,
@@ -632,30 +635,11 @@ fn written_dictionary_parses_back() {
     assert!(!p.exists());
 }
 
-/// `foamDictionary`, or `None` when OpenFOAM is missing outside CI (in CI it must exist).
+/// `foamDictionary`, or `None` when OpenFOAM is missing: skipped locally, a failure in CI
+/// (`common::openfoam_tool_ready`).
 fn foam_dictionary() -> Option<Command> {
-    let have = Command::new("foamDictionary")
-        .arg("-help")
-        .env("WM_PROJECT_DIR", wm_project_dir())
-        .output();
-    match have {
-        Ok(o) if o.status.success() => {
-            let mut c = Command::new("foamDictionary");
-            c.env("WM_PROJECT_DIR", wm_project_dir());
-            Some(c)
-        }
-        _ if std::env::var("CI").is_ok_and(|v| v == "true") => {
-            panic!("CI=true but OpenFOAM's foamDictionary does not run (install OpenFOAM)")
-        }
-        _ => {
-            eprintln!("skipping: OpenFOAM (foamDictionary) not found");
-            None
-        }
-    }
-}
-
-fn wm_project_dir() -> String {
-    std::env::var("WM_PROJECT_DIR").unwrap_or_else(|_| "/usr/share/openfoam".to_string())
+    common::openfoam_tool_ready("OpenFOAM parser", "foamDictionary", "foamDictionary")
+        .then(|| openfoam_command("foamDictionary"))
 }
 
 fn foam_value(path: &Path, entry: &str) -> String {
@@ -846,18 +830,7 @@ fn written_case_files_drive_block_mesh() {
         .body(mesh)
         .write(&case.join("system/blockMeshDict"))
         .unwrap();
-    let out = Command::new("blockMesh")
-        .arg("-case")
-        .arg(case)
-        .env("WM_PROJECT_DIR", wm_project_dir())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "blockMesh failed:\n{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::openfoam(case, &["blockMesh"]);
     // The mesh OpenFOAM wrote (binary, per the controlDict) reads back.
     assert_eq!(mesh_n_cells(case).unwrap(), N);
     let owner = read_label_list(&case.join("constant/polyMesh/owner")).unwrap();
@@ -876,17 +849,7 @@ fn written_case_files_drive_block_mesh() {
     let input = write_tmp(&case.join("0"), "U", compact.as_bytes());
     let ours = read_field(&input).unwrap();
     assert_eq!(ours.n_cells(), Some(N));
-    let out = Command::new("foamFormatConvert")
-        .args(["-noConstant", "-case"])
-        .arg(case)
-        .env("WM_PROJECT_DIR", wm_project_dir())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
+    common::openfoam(case, &["foamFormatConvert", "-noConstant"]);
     let theirs = read_field(&case.join("0/U")).unwrap();
     assert_eq!(theirs.format, Format::Binary);
     // foamFormatConvert rewrites the list as a (binary) nonuniform list of 12.

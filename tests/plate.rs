@@ -5,38 +5,18 @@
 
 mod common;
 
-use common::{openfoam_dir, openfoam_ready, plugin_library};
+use common::{foamfit_cmd, openfoam, openfoam_ready, plugin_library};
+use foamfit::openfoam::run::openfoam_command;
 use foamfit::openfoam::scene::plate::{
     find_plugin, write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution,
     Scene, Symmetry,
 };
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// The plugin library when the OpenFOAM test `test` can run: skipped with a message when
 /// OpenFOAM or the plugin is missing, a failure in CI (the rule of `common::openfoam_ready`).
 fn plugin_for(test: &str) -> Option<PathBuf> {
     openfoam_ready("OpenFOAM plate", test).then(plugin_library)
-}
-
-fn foam(case: &Path, args: &[&str]) -> String {
-    let out = Command::new(args[0])
-        .args(&args[1..])
-        .arg("-case")
-        .arg(case)
-        .env("WM_PROJECT_DIR", openfoam_dir())
-        .output()
-        .expect("run OpenFOAM tool");
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    std::fs::write(case.join(format!("log.{}", args[0])), &text).unwrap();
-    assert!(
-        out.status.success(),
-        "{} failed:\n{}\n{}",
-        args[0],
-        text,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    text
 }
 
 fn case(res: Resolution, fill_fraction: f64, plugin: Option<PathBuf>) -> PlateCase {
@@ -69,9 +49,9 @@ fn coarse_mesh_passes_checkmesh() {
     };
     let rec =
         write_plate_case(&case(Resolution::Coarse, 1.0, Some(lib)), dir.path(), false).unwrap();
-    let bm = foam(dir.path(), &["blockMesh"]);
+    let bm = openfoam(dir.path(), &["blockMesh"]);
     assert!(!bm.contains("Warning"), "{bm}");
-    let cm = foam(dir.path(), &["checkMesh"]);
+    let cm = openfoam(dir.path(), &["checkMesh"]);
     assert!(cm.contains("Mesh OK."), "{cm}");
     let cells: usize = cm
         .lines()
@@ -94,11 +74,11 @@ fn graded_thickness_mesh_matches_openfoams_cell_centres() {
     c.mesh.n_thickness = 7;
     c.mesh.thickness_grading = 3.0;
     write_plate_case(&c, dir.path(), false).unwrap();
-    let bm = foam(dir.path(), &["blockMesh"]);
+    let bm = openfoam(dir.path(), &["blockMesh"]);
     assert!(!bm.contains("Warning"), "{bm}");
-    let cm = foam(dir.path(), &["checkMesh"]);
+    let cm = openfoam(dir.path(), &["checkMesh"]);
     assert!(cm.contains("Mesh OK."), "{cm}");
-    foam(dir.path(), &["postProcess", "-func", "writeCellCentres"]);
+    openfoam(dir.path(), &["postProcess", "-func", "writeCellCentres"]);
     let cz = foamfit::openfoam::read_scalar_field(&dir.path().join("0/Cz")).unwrap();
     let mesh = PlateMesh::build(&c.scene, &c.mesh, c.symmetry);
     let model = mesh.cell_heights();
@@ -225,10 +205,9 @@ fn quick_plate_fills_and_stays_physical() {
 /// `foamDictionary -entry <entry> -value <file>` (OpenFOAM's own reader), or None when
 /// the entry is not there.
 fn foam_entry(file: &Path, entry: &str) -> Option<String> {
-    let out = Command::new("foamDictionary")
+    let out = openfoam_command("foamDictionary")
         .args(["-entry", entry, "-value"])
         .arg(file)
-        .env("WM_PROJECT_DIR", openfoam_dir())
         .output()
         .expect("run foamDictionary");
     out.status
@@ -388,9 +367,8 @@ fn also_params_transport_a_params_files_model() {
          [closure]\nname = \"ibof5\"\n",
     )
     .unwrap();
-    let ff = env!("CARGO_BIN_EXE_foamfit");
     let case = tmp.path().join("p");
-    let o = Command::new(ff)
+    let o = foamfit_cmd()
         .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
         .args(["--also-preset", "ft-fitted", "--also-params"])
         .arg(&fitted)
@@ -419,7 +397,7 @@ fn also_params_transport_a_params_files_model() {
     assert!(case.join("0/A_myFit").is_file());
     // The preset's file through --also-params: the same object as --also-preset's.
     let case2 = tmp.path().join("p2");
-    let o = Command::new(ff)
+    let o = foamfit_cmd()
         .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
         .args(["--also-params", "data/params/ft-fitted.toml", "--out"])
         .arg(&case2)
@@ -438,7 +416,7 @@ fn also_params_transport_a_params_files_model() {
     assert_eq!(object(&control), object(&control2));
     // Taken twice: refused, nothing written.
     let case3 = tmp.path().join("p3");
-    let o = Command::new(ff)
+    let o = foamfit_cmd()
         .args(["prepare", "plate", "--speed", "50", "--resolution", "quick"])
         .args([
             "--also-preset",

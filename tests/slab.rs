@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{foamfit, ok, openfoam_ready, repo, s};
+use common::{foamfit, foamfit_with_plugin, ok, openfoam_ready, repo, s, stand_in_plugin};
 use foamfit::numerics::params::Params;
 use foamfit::openfoam::format::parse::{EntryValue, FoamDict, Token, TokenKind};
 use foamfit::openfoam::plugin::{read_fiber_objects, FiberOrientation};
@@ -17,7 +17,6 @@ use foamfit::openfoam::scene::common::ParamsSource;
 use foamfit::openfoam::scene::slab::{write_slab, FiberOverride, SlabSpec};
 use foamfit::openfoam::{read_dict, read_symm_tensor_field, FieldValues};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn golden() -> PathBuf {
     repo().join("tests/data/compare/slab")
@@ -26,23 +25,6 @@ fn golden() -> PathBuf {
 /// The fixture's parameters: FT, C_I = 0.01, r = 22.16 with eq. 17.
 fn ft_params() -> PathBuf {
     repo().join("of-cases/params/ft-ci0.01.toml")
-}
-
-/// A stand-in plugin library (a file; never loaded by these tests).
-fn fake_plugin(dir: &Path) -> PathBuf {
-    let lib = dir.join("lib/libfoamfitFiber.so");
-    std::fs::create_dir_all(lib.parent().unwrap()).unwrap();
-    std::fs::write(&lib, b"not a library").unwrap();
-    lib
-}
-
-/// `foamfit ARGS` with the plugin looked up in `plugin_dir`.
-fn foamfit_with_plugin(plugin_dir: &Path, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_foamfit"))
-        .env("FOAMFIT_PLUGIN_DIR", plugin_dir)
-        .args(args)
-        .output()
-        .expect("foamfit runs")
 }
 
 // ---------------------------------------------------------------------------------------
@@ -174,7 +156,7 @@ const FIXTURE_DIGITS: f64 = 5e-12;
 #[test]
 fn prepare_slab_writes_the_fixture_case() {
     let tmp = tempfile::tempdir().unwrap();
-    let lib = fake_plugin(tmp.path());
+    let lib = stand_in_plugin(tmp.path());
     let case = tmp.path().join("slab");
     let source = ParamsSource::load(&ft_params()).unwrap();
     let spec = SlabSpec::standard(lib.clone());
@@ -270,7 +252,7 @@ fn prepare_slab_writes_the_fixture_case() {
 #[test]
 fn prepare_slab_fiber_override() {
     let tmp = tempfile::tempdir().unwrap();
-    fake_plugin(tmp.path());
+    stand_in_plugin(tmp.path());
     // The ARD-RSC of Table 4 as `foamfit fit` writes it: the SPH fibers (r = 4.43).
     let table4 = repo().join("data/params/ard-rsc-fitted.toml");
     let text = std::fs::read_to_string(&table4).unwrap();
@@ -350,7 +332,7 @@ fn prepare_slab_fiber_override() {
 #[test]
 fn prepare_slab_bad_input() {
     let tmp = tempfile::tempdir().unwrap();
-    fake_plugin(tmp.path());
+    stand_in_plugin(tmp.path());
     let out = tmp.path().join("case");
     let run = |extra: &[&str]| {
         let mut args = vec![

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{foamfit, in_ci, ok, s};
+use common::{copy_dir, foamfit, ok, openfoam, openfoam_tool_ready, s};
 use foamfit::openfoam::{read_cell_centres, read_symm_tensor_field};
 use foamfit::results::compare::{
     compare_column, extract_column, read_case, read_vtk_case, synthetic_ct, write_ct_csv, MeshUnit,
@@ -16,7 +16,6 @@ use foamfit::results::compare::{
 };
 use foamfit::results::vtk::{cell_centres, read_grid, read_vtk, vertex_mean, SymOrder, VtkError};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -129,59 +128,15 @@ fn wrong_component_order_is_caught() {
 // OpenFOAM: foamToVTK afresh, a skewed mesh
 // ---------------------------------------------------------------------------------------
 
-/// Whether foamToVTK and blockMesh run here; panics in CI when they do not.
-fn openfoam_tools() -> bool {
-    let runs = Command::new("foamToVTK")
-        .arg("-help")
-        .env("WM_PROJECT_DIR", common::openfoam_dir())
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !(common::openfoam_installed() && runs) {
-        assert!(
-            !in_ci(),
-            "CI: OpenFOAM's foamToVTK is not installed or does not start; the VTK tests must not be skipped"
-        );
-        eprintln!("skipping: OpenFOAM's foamToVTK is not installed");
-        return false;
-    }
-    true
-}
-
-fn run_of(case: &Path, args: &[&str]) {
-    let out = Command::new(args[0])
-        .args(&args[1..])
-        .arg("-case")
-        .arg(case)
-        .env("WM_PROJECT_DIR", common::openfoam_dir())
-        .output()
-        .unwrap_or_else(|e| panic!("{}: {e}", args[0]));
-    assert!(
-        out.status.success(),
-        "{args:?} failed:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let t = to.join(e.file_name());
-        if e.path().is_dir() {
-            copy_dir(&e.path(), &t);
-        } else {
-            std::fs::copy(e.path(), t).unwrap();
-        }
-    }
-}
-
 /// foamToVTK run now on the slab, every format, all times: `foamfit compare` on the
 /// output directories (time chosen as for a case) prints the native MSE to roundoff.
 #[test]
 fn cli_compare_on_foamtovtk_directories_matches_native() {
-    if !openfoam_tools() {
+    if !openfoam_tool_ready(
+        "VTK",
+        "cli_compare_on_foamtovtk_directories_matches_native",
+        "foamToVTK",
+    ) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -196,7 +151,7 @@ fn cli_compare_on_foamtovtk_directories_matches_native() {
     for (name, extra) in variants {
         let mut args = vec!["foamToVTK", "-fields", "(A)", "-no-boundary", "-name", name];
         args.extend_from_slice(extra);
-        run_of(&case, &args);
+        openfoam(&case, &args);
     }
     let native = read_case(&case, "A", TimeSel::Latest, MeshUnit::M, false).unwrap();
     let col = extract_column(
@@ -312,7 +267,7 @@ fn check_vtk_out(vtp: &Path, ct: &Path, n_cases: usize) {
 /// foamToVTK's cells are OpenFOAM's C to float32 roundoff, the vertex means are not.
 #[test]
 fn centres_on_a_skewed_mesh_are_openfoams() {
-    if !openfoam_tools() {
+    if !openfoam_tool_ready("VTK", "centres_on_a_skewed_mesh_are_openfoams", "foamToVTK") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -356,12 +311,12 @@ fn centres_on_a_skewed_mesh_are_openfoams() {
     )
     .unwrap();
     std::fs::create_dir_all(case.join("0")).unwrap();
-    run_of(&case, &["blockMesh"]);
-    run_of(
+    openfoam(&case, &["blockMesh"]);
+    openfoam(
         &case,
         &["postProcess", "-func", "writeCellCentres", "-time", "0"],
     );
-    run_of(
+    openfoam(
         &case,
         &["foamToVTK", "-time", "0", "-no-boundary", "-name", "VTK"],
     );

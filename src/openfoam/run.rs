@@ -229,22 +229,29 @@ pub fn post_process(case: &Path, func: &str, time: &str) -> Result<(), PostProce
 /// diverges in the first step of the plate case (of-plugin/stock-solvers.mk).
 const REBUILT_SOLVERS: &[&str] = &["interFoam"];
 
-/// The executable to start for an `application`: the rebuilt stock solver for those in
-/// `REBUILT_SOLVERS` (`$FOAMFIT_PLUGIN_DIR/bin/NAME`, else this source tree's
-/// build/of-plugin/bin/NAME), the name itself (found on PATH) for all others.
-pub fn solver_executable(name: &str) -> Result<String, RunError> {
-    if !REBUILT_SOLVERS.contains(&name) {
-        return Ok(name.to_string());
-    }
+/// A program of the plugin's build: `bin/NAME` of the plugin folder (`$FOAMFIT_PLUGIN_DIR`,
+/// which may also name its `lib/`, as [`crate::openfoam::scene::common::find_plugin_library`]
+/// accepts; else this source tree's build/of-plugin). The first that exists, else the
+/// first candidate.
+pub fn plugin_executable(name: &str) -> PathBuf {
     let dir = match std::env::var_os(crate::openfoam::scene::common::PLUGIN_DIR_ENV) {
         Some(d) if !d.is_empty() => PathBuf::from(d),
         _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("build/of-plugin"),
     };
-    // FOAMFIT_PLUGIN_DIR may name the build folder or its lib/ (as find_plugin accepts).
-    let exe = [dir.join("bin").join(name), dir.join("../bin").join(name)]
+    [dir.join("bin").join(name), dir.join("../bin").join(name)]
         .into_iter()
         .find(|p| p.is_file())
-        .unwrap_or_else(|| dir.join("bin").join(name));
+        .unwrap_or_else(|| dir.join("bin").join(name))
+}
+
+/// The executable to start for an `application`: the rebuilt stock solver for those in
+/// `REBUILT_SOLVERS` ([`plugin_executable`]), the name itself (found on PATH) for all
+/// others.
+pub fn solver_executable(name: &str) -> Result<String, RunError> {
+    if !REBUILT_SOLVERS.contains(&name) {
+        return Ok(name.to_string());
+    }
+    let exe = plugin_executable(name);
     if exe.is_file() {
         Ok(exe.display().to_string())
     } else {
