@@ -1,12 +1,16 @@
 //! Integration tests for `foamfit::results::plot`: render into a tempdir and inspect the files.
+//! The sample panels are those `cargo run --example plot_samples -- DIR` writes for a look
+//! at them (tests/common/plot_panels.rs).
 
 use std::fs;
 use std::io::Read;
 use std::path::Path;
 
-use foamfit::results::plot::{
-    bar_chart, plot_panels, Band, BarGroup, Color, LineStyle, Panel, PlotError, Series,
-};
+#[path = "common/plot_panels.rs"]
+mod plot_panels;
+
+use foamfit::results::plot::{bar_chart, plot_panels, Band, BarGroup, Color, Panel, PlotError};
+use plot_panels::{edge_panels, orientation_panels, profile_panels};
 
 /// A decoded 8-bit RGB PNG.
 struct Image {
@@ -111,136 +115,6 @@ fn decode_png(bytes: &[u8]) -> Image {
         }
     }
     Image { width, height, rgb }
-}
-
-fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
-        .collect()
-}
-
-/// Four panels like the paper's time-history figures: an SPH band, a black data line and
-/// five models in the model colours and all line styles.
-fn orientation_panels() -> Vec<Panel> {
-    let t = linspace(0.0, 10.0, 201);
-    let comps: [(&str, f64, f64); 4] = [
-        ("A11", 0.33, 0.45),
-        ("A12", 0.0, 0.12),
-        ("A22", 0.33, -0.3),
-        ("A33", 0.33, -0.15),
-    ];
-    let styles = [
-        LineStyle::Solid,
-        LineStyle::Dashed,
-        LineStyle::DashDot,
-        LineStyle::Dotted,
-        LineStyle::Markers,
-    ];
-    let models = ["Jeffery", "FT", "RSC", "ARD-RSC", "FT (fit)"];
-    comps
-        .iter()
-        .map(|&(name, a0, da)| {
-            let data: Vec<f64> = t
-                .iter()
-                .map(|&t| a0 + da * (1.0 - (-t / 2.0).exp()))
-                .collect();
-            let mut p = Panel::new(name, "time t [s]", name);
-            p.bands.push(Band::new(
-                "SPH min/max",
-                t.clone(),
-                data.iter().map(|v| v - 0.04).collect(),
-                data.iter().map(|v| v + 0.04).collect(),
-            ));
-            p.series
-                .push(Series::new("SPH mean", t.clone(), data.clone()).with_color(Color::Black));
-            for (i, m) in models.iter().enumerate() {
-                let rate = 1.0 + 0.6 * i as f64;
-                let (x, y): (Vec<f64>, Vec<f64>) = if styles[i] == LineStyle::Markers {
-                    let tm = linspace(0.0, 10.0, 21);
-                    let y = tm
-                        .iter()
-                        .map(|&t| a0 + da * (1.0 - (-t / rate).exp()))
-                        .collect();
-                    (tm, y)
-                } else {
-                    let y = t
-                        .iter()
-                        .map(|&t| a0 + da * (1.0 - (-t / rate).exp()))
-                        .collect();
-                    (t.clone(), y)
-                };
-                p.series.push(
-                    Series::new(*m, x, y)
-                        .with_color(Color::model(i))
-                        .with_style(styles[i]),
-                );
-            }
-            p
-        })
-        .collect()
-}
-
-/// Two through-thickness profiles (CT markers and a model), with explicit ranges that clip
-/// part of the model curve.
-fn profile_panels() -> Vec<Panel> {
-    let z = linspace(-1.0, 1.0, 41);
-    ["CT1", "CT2"]
-        .iter()
-        .map(|ct| {
-            let mut p = Panel::new(*ct, "A11", "z/h");
-            let a11: Vec<f64> = z.iter().map(|z| 0.5 + 0.4 * z * z).collect();
-            p.series
-                .push(Series::new("CT", a11.clone(), z.clone()).with_style(LineStyle::Markers));
-            p.series.push(
-                Series::new("ARD-RSC", a11.iter().map(|a| a * 1.1).collect(), z.clone())
-                    .with_color(Color::Blue),
-            );
-            // Data beyond the range is clipped, not drawn over the axes.
-            p.x_range = Some((0.0, 1.0));
-            p.y_range = Some((-1.0, 1.0));
-            p
-        })
-        .collect()
-}
-
-/// Panels with empty, all-NaN, constant and gappy data.
-fn edge_panels() -> Vec<Panel> {
-    let nan = f64::NAN;
-    let mut empty = Panel::new("empty", "x", "y");
-    empty.series.push(Series::new("nothing", vec![], vec![]));
-    empty
-        .bands
-        .push(Band::new("no band", vec![], vec![], vec![]));
-    let mut all_nan = Panel::new("all NaN", "x", "y");
-    all_nan
-        .series
-        .push(Series::new("nan", vec![nan, nan], vec![nan, 1.0]));
-    let mut constant = Panel::new("constant", "x", "y");
-    constant
-        .series
-        .push(Series::new("zero", vec![0.0, 1.0, 2.0], vec![0.0; 3]));
-    constant
-        .series
-        .push(Series::new("single point", vec![1.0], vec![0.5]).with_style(LineStyle::Dashed));
-    constant.x_range = Some((1.0, 1.0)); // zero-width explicit range is widened
-    let mut gaps = Panel::new("gaps", "x", "y");
-    gaps.series.push(
-        Series::new(
-            "gappy",
-            vec![0.0, 0.5, 1.0, 2.0, 2.5, 3.0, 3.5, 4.0],
-            vec![0.0, 0.5, nan, 2.0, 2.5, f64::INFINITY, 3.5, 4.0],
-        )
-        .with_color(Color::Green)
-        .with_style(LineStyle::DashDot),
-    );
-    gaps.bands.push(Band::new(
-        "gappy band",
-        vec![0.0, 1.0, 2.0, 3.0, 4.0],
-        vec![-1.0, -1.0, nan, 1.0, 2.0],
-        vec![1.0, 1.0, 2.0, 3.0, nan],
-    ));
-    gaps.legend = false;
-    vec![empty, all_nan, constant, gaps]
 }
 
 /// The trimmed contents of every `<text>` element of an SVG document.
@@ -512,49 +386,4 @@ fn palette_is_the_papers() {
     );
     assert_eq!(Color::model(5), Color::Orange);
     assert_eq!(Color::Rgb(1, 2, 3).rgb(), (1, 2, 3));
-}
-
-/// Writes sample figures to `$FOAMFIT_PLOT_SAMPLES` (if set) for visual inspection.
-#[test]
-fn write_samples_for_inspection() {
-    let Some(dir) = std::env::var_os("FOAMFIT_PLOT_SAMPLES") else {
-        return;
-    };
-    let dir = Path::new(&dir);
-    fs::create_dir_all(dir).unwrap();
-    plot_panels(
-        &dir.join("panels.png"),
-        "Orientation in simple shear",
-        &orientation_panels(),
-        2,
-    )
-    .unwrap();
-    plot_panels(
-        &dir.join("panels.svg"),
-        "Orientation in simple shear",
-        &orientation_panels(),
-        2,
-    )
-    .unwrap();
-    let cats: Vec<String> = (1..=4).map(|i| format!("Case {i}")).collect();
-    let groups: Vec<BarGroup> = ["Jeffery", "FT", "RSC", "ARD-RSC"]
-        .iter()
-        .enumerate()
-        .map(|(i, m)| BarGroup {
-            label: m.to_string(),
-            values: (0..4)
-                .map(|c| 1e-3 * (4.0 - i as f64) * (1.0 + 0.3 * c as f64))
-                .collect(),
-            color: Color::model(i),
-        })
-        .collect();
-    bar_chart(&dir.join("bars.png"), "MSE per case", &cats, &groups, "MSE").unwrap();
-    plot_panels(
-        &dir.join("profiles.png"),
-        "Through-thickness profiles",
-        &profile_panels(),
-        2,
-    )
-    .unwrap();
-    plot_panels(&dir.join("edge.png"), "Edge cases", &edge_panels(), 2).unwrap();
 }
