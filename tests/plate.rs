@@ -8,8 +8,8 @@ mod common;
 use common::{foamfit_cmd, openfoam, openfoam_ready, plugin_library};
 use foamfit::openfoam::run::openfoam_command;
 use foamfit::openfoam::scene::plate::{
-    find_plugin, write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution,
-    Scene, Symmetry,
+    write_plate_case, Material, ModelPreset, Part, PlateCase, PlateMesh, Resolution, Scene,
+    Symmetry,
 };
 use std::path::{Path, PathBuf};
 
@@ -109,33 +109,6 @@ fn graded_thickness_mesh_matches_openfoams_cell_centres() {
     for (a, b) in plate_z.iter().zip(&centres) {
         assert!((a - b).abs() < 1e-9, "{plate_z:?} vs {centres:?}");
     }
-}
-
-/// Writes a coarse case to `$PLATE_CASE_DIR` (development helper).
-#[test]
-#[ignore]
-fn write_coarse_case_to_env_dir() {
-    let Ok(dir) = std::env::var("PLATE_CASE_DIR") else {
-        return;
-    };
-    let res = match std::env::var("PLATE_RES").as_deref() {
-        Ok("medium") => Resolution::Medium,
-        Ok("paper") => Resolution::Paper,
-        _ => Resolution::Coarse,
-    };
-    let frac: f64 = std::env::var("PLATE_FILL")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(1.0);
-    let mut c = case(res, frac, find_plugin());
-    if let Ok(scene) = std::env::var("PLATE_SCENE") {
-        c.scene = Scene::load(Path::new(&scene)).unwrap();
-    }
-    if std::env::var("PLATE_NEWTONIAN").is_ok() {
-        c.anisotropic = false;
-    }
-    let rec = write_plate_case(&c, Path::new(&dir), true).unwrap();
-    eprintln!("{rec:#?}");
 }
 
 /// The quick preset (quarter model with symmetry planes) fills the cavity for real
