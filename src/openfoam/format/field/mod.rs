@@ -555,6 +555,8 @@ mod tests {
              boundaryField {{ a {{ type fixedValue; value uniform (1 0 0 1 0 1); }} }}\n"
         );
         let alphabet = b"(){}[];\"/*\n 0123456789.-eE{}List<>uniformnonuniformFoamFile";
+        assert!(field_from_bytes(Path::new("g"), seed.as_bytes()).is_ok());
+        let (mut parsed, mut refused) = (0, 0);
         for _ in 0..3000 {
             let mut bytes = seed.as_bytes().to_vec();
             for _ in 0..rng.gen_range(1..8) {
@@ -568,12 +570,22 @@ mod tests {
                     break;
                 }
             }
-            let _ = field_from_bytes(Path::new("g"), &bytes);
+            match field_from_bytes(Path::new("g"), &bytes) {
+                Ok(_) => parsed += 1,
+                Err(_) => refused += 1,
+            }
         }
+        // The mutants reach both outcomes (not all stopped at the header).
+        assert!(
+            parsed > 0 && refused > 0,
+            "{parsed} parsed, {refused} refused"
+        );
+        let mut garbage_parsed = 0;
         for _ in 0..500 {
             let n = rng.gen_range(0..400);
             let bytes: Vec<u8> = (0..n).map(|_| rng.gen()).collect();
-            let _ = field_from_bytes(Path::new("g"), &bytes);
+            garbage_parsed += field_from_bytes(Path::new("g"), &bytes).is_ok() as usize;
         }
+        assert_eq!(garbage_parsed, 0, "random bytes parsed as a field");
     }
 }
