@@ -316,12 +316,19 @@ fn missing_arguments_are_named_with_the_usage() {
         ),
         (
             vec!["fit", "--model", "ard-rsc"],
+            vec!["--out", "<DATA.csv>", "usage: foamfit fit"],
+        ),
+        (
+            // data that foamfit micro did not write carry no fiber: the flag is needed
             vec![
-                "--aspect-ratio",
+                "fit",
+                "--model",
+                "ft",
                 "--out",
-                "<DATA.csv>",
-                "usage: foamfit fit",
+                "never-written.toml",
+                "data/sph/meyer2020/volfrac10/1/A.csv",
             ],
+            vec!["--aspect-ratio is needed", "micro.toml", "4.431135"],
         ),
         (
             vec!["prepare", "plate"],

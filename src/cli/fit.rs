@@ -358,30 +358,7 @@ pub fn run(args: FitArgs) -> Result<()> {
         );
     }
     let mut args = args;
-    let from_micro = fiber_from_micro_toml(&args.data)?;
-    if args.aspect_ratio.is_none() || args.volume_fraction.is_none() {
-        if let Some((path, r, phi)) = &from_micro {
-            eprintln!(
-                "foamfit fit: the fiber from {}: {}{}",
-                path.display(),
-                if args.aspect_ratio.is_none() {
-                    format!("aspect ratio {r:.6}")
-                } else {
-                    String::new()
-                },
-                if args.volume_fraction.is_none() {
-                    format!(" volume fraction {phi}")
-                } else {
-                    String::new()
-                },
-            );
-            args.aspect_ratio.get_or_insert(*r);
-            args.volume_fraction.get_or_insert(*phi);
-        }
-    }
-    let Some(aspect_ratio) = args.aspect_ratio else {
-        bail!("--aspect-ratio is needed: the data have no micro.toml of `foamfit micro` beside them (the bundled SPH data: --aspect-ratio 4.431135)");
-    };
+    let aspect_ratio = resolve_fiber(&mut args)?;
     foamfit::numerics::limits::aspect_ratio("--aspect-ratio", aspect_ratio)
         .map_err(anyhow::Error::msg)?;
     if let Some(phi) = args.volume_fraction {
@@ -534,4 +511,34 @@ fn fiber_from_micro_toml(data: &[PathBuf]) -> Result<Option<(PathBuf, f64, f64)>
         }
     }
     Ok(found)
+}
+
+/// The aspect ratio (and, where no flag gives it, the volume fraction) from the flags or
+/// else from the micro.toml beside the data.
+fn resolve_fiber(args: &mut FitArgs) -> Result<f64> {
+    let from_micro = fiber_from_micro_toml(&args.data)?;
+    if args.aspect_ratio.is_none() || args.volume_fraction.is_none() {
+        if let Some((path, r, phi)) = &from_micro {
+            eprintln!(
+                "foamfit fit: the fiber from {}: {}{}",
+                path.display(),
+                if args.aspect_ratio.is_none() {
+                    format!("aspect ratio {r:.6}")
+                } else {
+                    String::new()
+                },
+                if args.volume_fraction.is_none() {
+                    format!(" volume fraction {phi}")
+                } else {
+                    String::new()
+                },
+            );
+            args.aspect_ratio.get_or_insert(*r);
+            args.volume_fraction.get_or_insert(*phi);
+        }
+    }
+    let Some(aspect_ratio) = args.aspect_ratio else {
+        bail!("--aspect-ratio is needed: the data have no micro.toml of `foamfit micro` beside them (the bundled SPH data: --aspect-ratio 4.431135)");
+    };
+    Ok(aspect_ratio)
 }
