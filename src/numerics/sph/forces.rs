@@ -235,31 +235,46 @@ fn pair_geometry(p: &Pass, geom: &mut Vec<Geom>) {
         list,
         offset,
         support2,
+        n,
         ..
     } = *p;
     let x = &st.x;
-    // 0. the geometry of every neighbour pair, once
+    let entries = |i: usize| list.start[i]..list.start[i + 1];
+    let index = &list.index;
     let eps = c.eps();
     geom.resize(list.index.len(), Geom::default());
-    geom.par_iter_mut()
-        .zip(list.index.par_iter().zip(list.owner.par_iter()))
-        .for_each(|(g, (&j, &i))| {
-            let im = c.bx.image(&x[i as usize], &x[j as usize], offset);
-            let r2 = dot(&im.d, &im.d);
-            let (w, fw) = if r2 < support2 {
-                let r = r2.sqrt();
-                (c.kernel.w(r), c.kernel.grad_factor(r))
-            } else {
-                (0.0, 0.0)
-            };
-            *g = Geom {
-                d: im.d,
-                r2,
-                w,
-                fw,
-                fv: fw * r2 / (r2 + eps),
-                jump: im.jump,
-            };
+    // one slice of entries per particle, so that each task reads x_i once
+    let mut rest: &mut [Geom] = &mut geom[..];
+    let mut slices = Vec::with_capacity(n);
+    for i in 0..n {
+        let (mine, others) = rest.split_at_mut(list.start[i + 1] - list.start[i]);
+        slices.push(mine);
+        rest = others;
+    }
+    slices
+        .into_par_iter()
+        .with_min_len(64)
+        .enumerate()
+        .for_each(|(i, gs)| {
+            let xi = x[i];
+            for (g, &j) in gs.iter_mut().zip(&index[entries(i)]) {
+                let im = c.bx.image(&xi, &x[j as usize], offset);
+                let r2 = dot(&im.d, &im.d);
+                let (w, fw) = if r2 < support2 {
+                    let r = r2.sqrt();
+                    (c.kernel.w(r), c.kernel.grad_factor(r))
+                } else {
+                    (0.0, 0.0)
+                };
+                *g = Geom {
+                    d: im.d,
+                    r2,
+                    w,
+                    fw,
+                    fv: fw * r2 / (r2 + eps),
+                    jump: im.jump,
+                };
+            }
         });
 }
 

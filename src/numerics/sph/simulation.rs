@@ -9,7 +9,7 @@ use super::state::{PlacementError, State};
 
 /// Skin of the neighbour list, in particle spacings: the list holds pairs within
 /// `2 h + skin` and is rebuilt once a pair may have closed the skin.
-pub const SKIN: f64 = 0.3;
+pub const SKIN: f64 = 0.1;
 
 /// Largest density deviation of a fluid particle before the run counts as blown up. The
 /// meyer2020 box at 10 vol-% keeps 10-14 % next to fibers (c0 is only 10 x the largest
