@@ -1,7 +1,9 @@
 //! The one interface of the fit's optimizers: a [`Stage`] takes starting points
 //! ([`Start`]) and returns the candidates it found, best first. The genetic algorithm
-//! ([`GeneticAlgorithm`](super::ga::GeneticAlgorithm)), Nelder-Mead ([`NelderMead`](super::nm::NelderMead)) and Levenberg-Marquardt
-//! ([`LevenbergMarquardt`](super::lm::LevenbergMarquardt)) are stages; the driver runs a global and a local one alike
+//! ([`GeneticAlgorithm`](super::ga::GeneticAlgorithm)), Nelder-Mead
+//! ([`NelderMead`](super::nm::NelderMead)) and Levenberg-Marquardt
+//! ([`LevenbergMarquardt`](super::lm::LevenbergMarquardt)) are stages; the driver runs a
+//! global and a local one alike
 //! ([`crate::numerics::fit::driver`]), with the settings of the budget
 //! ([`crate::numerics::fit::BudgetSettings::global_stage`],
 //! [`crate::numerics::fit::BudgetSettings::local_stage`]).
