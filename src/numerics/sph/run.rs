@@ -259,11 +259,15 @@ pub fn run_realization(
         rows.push(&sim);
         (sim, rows, 0.0, Extremes::default())
     };
+    let p0 = if rows.t.len() == 1 {
+        sim.momentum_balance()
+    } else {
+        initial_momentum(setup, &derived, seed, schedule.dt)
+    };
     sim.extremes = Extremes {
         list_builds: extremes.list_builds + sim.extremes.list_builds,
         ..extremes
     };
-    let p0 = initial_momentum(setup, seed);
     let started = Instant::now();
     let mut status = Status::Running;
     let mut failure = None;
@@ -327,15 +331,10 @@ pub fn run_realization(
     }
 }
 
-/// The total momentum per particle mass at the start (the affine field's, ~0).
-fn initial_momentum(setup: &MicroSetup, seed: u64) -> [f64; 3] {
-    match State::initial(setup, seed) {
-        Ok(st) => {
-            st.v.iter()
-                .fold([0.0; 3], |p, v| [p[0] + v[0], p[1] + v[1], p[2] + v[2]])
-        }
-        Err(_) => [0.0; 3],
-    }
+/// The total momentum per particle mass at the start (the affine field's, ~0): a resumed
+/// realization places its fibers again to know it.
+fn initial_momentum(setup: &MicroSetup, derived: &Derived, seed: u64, dt: f64) -> [f64; 3] {
+    Simulation::new(setup, derived, seed, dt).map_or([0.0; 3], |s| s.momentum_balance())
 }
 
 #[allow(clippy::too_many_arguments)]
